@@ -1,0 +1,47 @@
+"""growmorph: core-increment morphing of 2D shapes (Parus 2009, chapter 8).
+
+Coordinates are y-up; a ring is an ``(N, 2) float64`` array, counter-clockwise,
+without a closing vertex. Every function taking a shape also takes a shapely
+``Polygon``.
+"""
+
+from .api import METHODS, morph
+from .core_increment import Decomposition, Part, core_increment, decompose
+from .errors import (
+    ContainmentError,
+    GrowmorphError,
+    InvalidOptionError,
+    InvalidShapeError,
+    NoOverlapError,
+    SvgError,
+    UnsupportedShapeError,
+)
+from .geometry import as_ring, crossing_frames, proper_crossings, resample
+from .morph import Morph, PathMorph
+from .paths import VertexPaths
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "METHODS",
+    "ContainmentError",
+    "Decomposition",
+    "GrowmorphError",
+    "InvalidOptionError",
+    "InvalidShapeError",
+    "Morph",
+    "NoOverlapError",
+    "Part",
+    "PathMorph",
+    "SvgError",
+    "UnsupportedShapeError",
+    "VertexPaths",
+    "__version__",
+    "as_ring",
+    "core_increment",
+    "crossing_frames",
+    "decompose",
+    "morph",
+    "proper_crossings",
+    "resample",
+]

@@ -1,0 +1,49 @@
+"""``growmorph.morph``: one entry point for every morphing method."""
+
+from .core_increment import core_increment
+from .errors import InvalidOptionError
+from .morph import Morph
+
+__all__ = ["METHODS", "morph"]
+
+#: Method names accepted by :func:`morph`, each with the function behind it.
+METHODS = {
+    "perimeter": core_increment,
+    "half-line": core_increment,
+    "projection": core_increment,
+    "auto": core_increment,
+}
+
+
+def morph(source, target, method: str = "perimeter", **options) -> Morph:
+    """Morph ``source`` into ``target`` with the named method.
+
+    Parameters
+    ----------
+    source, target : (N, 2) array-like or shapely.geometry.Polygon
+    method : str
+        One of :data:`METHODS`: the core-increment growing methods
+        ``'perimeter'``, ``'half-line'``, ``'projection'`` and ``'auto'``.
+    **options
+        Passed to the method (see :func:`growmorph.core_increment`).
+
+    Returns
+    -------
+    Morph
+        ``m.at(t)`` is ``(M, 2)``, ``m.frames(21)`` is ``(21, M, 2)``.
+
+    Examples
+    --------
+    >>> import growmorph
+    >>> m = growmorph.morph([[0, 0], [2, 0], [2, 2], [0, 2]],
+    ...                     [[1, 1], [3, 1], [3, 3], [1, 3]], method="projection")
+    >>> m.frames(21).shape[0]
+    21
+    """
+    try:
+        fn = METHODS[method]
+    except (KeyError, TypeError):
+        raise InvalidOptionError(
+            f"method: expected one of {sorted(METHODS)}, got {method!r}"
+        ) from None
+    return fn(source, target, method=method, **options)

@@ -1,0 +1,173 @@
+"""Core-increment morphing (thesis chapter 8): decompose, grow each part, merge.
+
+The intersection of the two shapes (the core) stays fixed; the parts of the
+source wither into it and the parts of the target grow out of it. No
+correspondence is computed.
+"""
+
+import numpy as np
+
+from ..errors import InvalidOptionError
+from ..geometry import as_ring, crossing_frames, resample as resample_ring
+from ..morph import PathMorph
+from .decompose import GROW, VANISH, Decomposition, Part, decompose, decompose_rings
+from .growing import GROWING_METHODS, GrowthPaths, grow
+from .merge import SCHEDULES, TIMINGS, merge
+
+__all__ = [
+    "GROW",
+    "GROWING_METHODS",
+    "SCHEDULES",
+    "TIMINGS",
+    "VANISH",
+    "Decomposition",
+    "GrowthPaths",
+    "Part",
+    "core_increment",
+    "decompose",
+    "grow",
+    "merge",
+]
+
+#: Methods ``method="auto"`` chooses from, per part.
+AUTO_CANDIDATES = ("perimeter", "half-line", "projection", "projection-2")
+#: Frames ``auto`` looks at to count crossings.
+AUTO_FRAMES = 21
+
+
+def _resample_length(resample, a, b):
+    if resample is None or resample is False:
+        return None
+    if isinstance(resample, str):
+        if resample != "auto":
+            raise InvalidOptionError(
+                f"resample: expected None, 'auto' or an edge length, got {resample!r}"
+            )
+        edges = [np.linalg.norm(np.diff(np.vstack([r, r[:1]]), axis=0), axis=1) for r in (a, b)]
+        return float(np.concatenate(edges).mean())
+    try:
+        return float(resample)
+    except (TypeError, ValueError) as err:
+        raise InvalidOptionError(
+            f"resample: expected None, 'auto' or an edge length, got {resample!r}"
+        ) from err
+
+
+def _method_name(method, projection_steps):
+    if method == "projection" and projection_steps == 2:
+        return "projection-2"
+    return method
+
+
+def _local_crossings(dec: Decomposition, part: Part, g: GrowthPaths, timing: str) -> int:
+    """Frames with proper crossings of the core with only this part moving."""
+    paths = merge(dec, {part.id: g}, timing)
+    frames = paths.evaluate(np.linspace(0, 1, AUTO_FRAMES))
+    return int((crossing_frames(frames) > 0).sum())
+
+
+def _choose(dec, part, timing):
+    """The candidate with the fewest frames with crossings, then least travel."""
+    best = None
+    for name in AUTO_CANDIDATES:
+        g = grow(name, part.c1, part.c0)
+        travel = float(np.linalg.norm(np.diff(g.points, axis=1), axis=2).sum())
+        score = (_local_crossings(dec, part, g, timing), travel)
+        if best is None or score < best[0]:
+            best = (score, name, g)
+    return best[1], best[2]
+
+
+def core_increment(source, target, method: str = "perimeter", *, core=None,
+                   part_methods=None, projection_steps: int = 1, resample=None,
+                   timing: str = "steps", interpolation: str = "linear",
+                   schedule: str = "simultaneous") -> PathMorph:
+    """Core-increment morph of two overlapping simple polygons.
+
+    Parameters
+    ----------
+    source, target : (N, 2) array-like or shapely.geometry.Polygon
+        Simple polygons that overlap. Their mutual position is the main
+        control: the overlap is the core that stays fixed.
+    method : {'perimeter', 'half-line', 'projection', 'auto'}
+        Growing method for every part (8.2.2-8.2.4). ``'auto'`` picks per
+        part the method whose frames (core plus that part alone, 21 frames)
+        have the fewest proper crossings, then the least vertex travel.
+    core : None, int or (x, y), optional
+        Which piece of the intersection is the core (default: the largest).
+    part_methods : dict, optional
+        ``{part id: method}`` overrides per part (8.2.6); ids are those of
+        ``decompose(source, target).parts``. Also takes ``'projection-2'``.
+    projection_steps : {1, 2}
+        One-step or two-step projection growing.
+    resample : None, 'auto' or float
+        Subdivide both outlines first so that no edge is longer than this
+        (``'auto'``: the mean edge length of both). Changes the look a lot
+        (8.2.6); the outlines themselves are kept exactly.
+    timing : {'steps', 'arc'}
+        Equal time per topological step, or equal speed (see :mod:`.merge`).
+    interpolation : {'linear', 'cubic'}
+        Between knots: straight, or shape-preserving cubic (PCHIP).
+    schedule : {'simultaneous', 'sequential'}
+        All parts at once (the thesis) or vanishing first, then growing.
+
+    Returns
+    -------
+    PathMorph
+        ``meta["decomposition"]`` is the :class:`Decomposition`,
+        ``meta["part_methods"]`` the method used for each part id.
+
+    Raises
+    ------
+    InvalidShapeError, UnsupportedShapeError
+        A shape is not a simple polygon, or has holes.
+    NoOverlapError
+        The shapes do not overlap.
+    InvalidOptionError
+        An unknown option value.
+
+    Examples
+    --------
+    >>> square = [[0, 0], [2, 0], [2, 2], [0, 2]]
+    >>> m = core_increment(square, [[1, 1], [3, 1], [3, 3], [1, 3]])
+    >>> m.frames(5).shape[0], bool(np.allclose(m.at(0.0)[0], m.at(1.0)[0]))
+    (5, True)
+    """
+    allowed = (*GROWING_METHODS[:3], "auto")
+    if method not in allowed:
+        raise InvalidOptionError(f"method: expected one of {allowed}, got {method!r}")
+    if projection_steps not in (1, 2):
+        raise InvalidOptionError(f"projection_steps: expected 1 or 2, got {projection_steps!r}")
+    if timing not in TIMINGS:
+        raise InvalidOptionError(f"timing: expected one of {TIMINGS}, got {timing!r}")
+    if schedule not in SCHEDULES:
+        raise InvalidOptionError(f"schedule: expected one of {SCHEDULES}, got {schedule!r}")
+    a = as_ring(source, "source")
+    b = as_ring(target, "target")
+    length = _resample_length(resample, a, b)
+    ra, rb = (a, b) if length is None else (resample_ring(a, length), resample_ring(b, length))
+    dec = decompose_rings(ra, rb, core)
+    overrides = dict(part_methods or {})
+    unknown = set(overrides) - {p.id for p in dec.parts}
+    if unknown:
+        raise InvalidOptionError(
+            f"part_methods: no part with id {sorted(unknown)}; "
+            f"the parts are {[p.id for p in dec.parts]}"
+        )
+    growth, chosen = {}, {}
+    for part in dec.parts:
+        name = _method_name(overrides.get(part.id, method), projection_steps)
+        if name == "auto":
+            name, g = _choose(dec, part, timing)
+        else:
+            g = grow(name, part.c1, part.c0)
+        growth[part.id], chosen[part.id] = g, name
+    paths = merge(dec, growth, timing, schedule)
+    meta = {
+        "decomposition": dec,
+        "part_methods": chosen,
+        "options": {"method": method, "core": core, "projection_steps": projection_steps,
+                    "resample": resample, "timing": timing, "interpolation": interpolation,
+                    "schedule": schedule},
+    }
+    return PathMorph(a, b, paths, method, interpolation, meta)

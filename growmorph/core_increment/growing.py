@@ -1,0 +1,203 @@
+"""Vertex paths of one part: perimeter, half-line and projection growing (8.2.2-8.2.4).
+
+Every method takes a part's chains ``c1`` (free) and ``c0`` (on the core),
+both from ``v_I0`` to ``v_I1``, and returns the *growing* paths: for each
+moving vertex, in order along C1, the polyline from its place on C0
+(collapsed, t = 0) to its place on C1 (grown, t = 1). A vanishing part plays
+them backwards (8.2.1). Knots are topological steps; timing turns them into
+times later (:mod:`.merge`).
+
+Topological levels (8.2.1): the C1 vertex ``k`` (1..n1) has level
+``d = min(k, n1 + 1 - k)``, the C0 vertex ``j`` level ``-min(j, n0 + 1 - j)``;
+side 0 is the half next to ``v_I0``, side 1 the half next to ``v_I1``, and a
+middle vertex (odd count) belongs to both sides. With ``D1`` and ``D0`` the
+deepest levels, the C1 vertex of level ``d`` ends at the C0 vertex of level
+``d + D0 - D1`` on its side (the deepest to the deepest, 8.2.2), which gives
+the three cases of the thesis:
+
+- ``D0 == D1``: one C0 vertex per C1 vertex;
+- ``D0 > D1``: the level-1 vertices are duplicated to cover the C0 vertices
+  left over (when C1 is a single edge, its end, the intersection vertex,
+  is duplicated instead);
+- ``D0 < D1``: the shallow vertices end at their intersection vertex.
+
+A middle C1 vertex whose two sides end at different C0 vertices is
+duplicated too, so every C0 vertex is the end of some path and the
+collapsed part lies exactly on the core.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InvalidOptionError
+
+__all__ = ["GROWING_METHODS", "GrowthPaths", "grow"]
+
+#: Growing methods by name; ``projection-2`` is two-step projection.
+GROWING_METHODS = ("perimeter", "half-line", "projection", "projection-2")
+
+
+@dataclass(frozen=True)
+class GrowthPaths:
+    """Growing paths of one part, padded with their last point.
+
+    Attributes
+    ----------
+    points : (n, K, 2) float64
+        Knot positions, first on C0, last on C1.
+    counts : (n,) int64
+        Knots per path, >= 2.
+    """
+
+    points: np.ndarray
+    counts: np.ndarray
+
+    def __len__(self):
+        return len(self.counts)
+
+
+def grow(method: str, c1, c0) -> GrowthPaths:
+    """Growing paths of one part by the named method.
+
+    Parameters
+    ----------
+    method : {'perimeter', 'half-line', 'projection', 'projection-2'}
+    c1 : (n1 + 2, 2) float64
+    c0 : (n0 + 2, 2) float64
+    """
+    if method == "perimeter":
+        return perimeter(c1, c0)
+    if method == "half-line":
+        return half_line(c1, c0)
+    if method == "projection":
+        return projection(c1, c0, steps=1)
+    if method == "projection-2":
+        return projection(c1, c0, steps=2)
+    raise InvalidOptionError(f"method: expected one of {GROWING_METHODS}, got {method!r}")
+
+
+def _side_pairs(d1: int, d0: int):
+    """(C1 level, C0 level) pairs of one side, from the intersection vertex inward."""
+    if d0 >= d1:
+        if d1 == 0:
+            return [(0, e) for e in range(1, d0 + 1)]
+        return [(1, e) for e in range(1, d0 - d1 + 2)] + [(d, d + d0 - d1) for d in range(2, d1 + 1)]
+    return [(d, 0) for d in range(1, d1 - d0 + 1)] + [(d, d - d1 + d0) for d in range(d1 - d0 + 1, d1 + 1)]
+
+
+def _level_plan(n1: int, n0: int):
+    """Moving vertices of a part in C1 order as arrays (side, C1 level, C0 level)."""
+    d1, d0 = (n1 + 1) // 2, (n0 + 1) // 2
+    pairs = _side_pairs(d1, d0)
+    plan = [(0, d, e) for d, e in pairs] + [(1, d, e) for d, e in reversed(pairs)]
+    # The innermost pair is on both sides; it is one vertex with one end only
+    # when both C1 and C0 have a middle vertex.
+    if pairs and n1 % 2 == 1 and n0 % 2 == 1:
+        del plan[len(pairs)]
+    if not plan:
+        return np.zeros((3, 0), np.int64), d1, d0
+    return np.array(plan, dtype=np.int64).T, d1, d0
+
+
+def _level_points(c1, c0, d1: int, d0: int) -> np.ndarray:
+    """(2, d0 + d1 + 1, 2): per side the point at each signed level -d0..d1."""
+    n1, n0 = len(c1) - 2, len(c0) - 2
+    lev = np.arange(-d0, d1 + 1)
+    out = np.empty((2, len(lev), 2))
+    for side in (0, 1):
+        k = lev if side == 0 else n1 + 1 - lev  # C1 index for level >= 0
+        j = -lev if side == 0 else n0 + 1 + lev  # C0 index for level <= 0
+        out[side] = np.where((lev >= 0)[:, None], c1[np.clip(k, 0, n1 + 1)],
+                             c0[np.clip(j, 0, n0 + 1)])
+    return out
+
+
+def _level_walks(c1, c0, through_midpoints: bool) -> GrowthPaths:
+    plan, d1, d0 = _level_plan(len(c1) - 2, len(c0) - 2)
+    side, d, e = plan
+    if len(side) == 0:
+        return GrowthPaths(np.zeros((0, 2, 2)), np.zeros(0, np.int64))
+    pts = _level_points(c1, c0, d1, d0)
+    counts = d + e + 1
+    q = np.arange(counts.max())[None, :]
+    level = np.minimum(-e[:, None] + q, d[:, None])  # walk from level -e up to d
+    walk = pts[side[:, None], level + d0]
+    if through_midpoints:
+        mid = 0.5 * (pts[0] + pts[1])
+        inner = (q > 0) & (q < counts[:, None] - 1)
+        walk = np.where(inner[:, :, None], mid[level + d0], walk)
+    return GrowthPaths(walk, counts.astype(np.int64))
+
+
+def perimeter(c1, c0) -> GrowthPaths:
+    """Perimeter growing (8.2.2): paths follow the part's outline.
+
+    The path of the C1 vertex of level ``d`` ending at C0 level ``e`` visits
+    every vertex between, along C0 to the intersection vertex of its side
+    and up C1: ``d + e`` steps. Growing shows a straight top joining the two
+    vertices of one level; best for narrow, curled or spiral parts.
+    """
+    return _level_walks(c1, c0, through_midpoints=False)
+
+
+def half_line(c1, c0) -> GrowthPaths:
+    """Half-line growing (8.2.3): like perimeter, but through midpoints.
+
+    Between its two ends a path visits, instead of the outline vertices, the
+    midpoints ``M`` of the segments joining the two vertices of each level
+    (``M_0`` is the middle of ``v_I0 v_I1``), so the growing top is a spire.
+    Suited to prickles and other sharp parts.
+    """
+    return _level_walks(c1, c0, through_midpoints=True)
+
+
+def projection(c1, c0, steps: int = 1) -> GrowthPaths:
+    """Projection growing (8.2.4), one-step or two-step.
+
+    C1 vertex ``k`` (1..n1) is mapped to ``k / (n1 + 1)`` along the segment
+    ``v_I0 v_I1``, C0 vertex ``j`` to ``j / (n0 + 1)``; in that order each C1
+    vertex ends at the last C0 vertex before it (the first one for vertices
+    before all of C0). Where the thesis leaves gaps we chose:
+
+    - C0 vertices that no C1 vertex reaches get a duplicate of the next C1
+      vertex (of the last one at the end), so the collapsed part lies exactly
+      on the core;
+    - with no C0 vertices, C1 vertices end at their projections (C0 is then
+      the segment itself);
+    - with no C1 vertices, one vertex per C0 vertex starts at its place on
+      the segment (which is C1 then).
+
+    Two-step paths also visit the projection: ``[C0 end, projection, C1]``.
+    """
+    if steps not in (1, 2):
+        raise InvalidOptionError(f"projection_steps: expected 1 or 2, got {steps!r}")
+    n1, n0 = len(c1) - 2, len(c0) - 2
+    v0, v1 = c1[0], c1[-1]
+    if n1 == 0 and n0 == 0:
+        return GrowthPaths(np.zeros((0, 2, 2)), np.zeros(0, np.int64))
+    if n1 == 0:
+        at = (np.arange(1, n0 + 1) / (n0 + 1))[:, None]
+        start = v0 + at * (v1 - v0)
+        walk = np.stack([c0[1:-1], start], axis=1)
+        return GrowthPaths(walk, np.full(n0, 2, np.int64))
+    a = np.arange(1, n1 + 1) / (n1 + 1)
+    proj = v0 + a[:, None] * (v1 - v0)
+    if n0 == 0:
+        walk = np.stack([proj, c1[1:-1]], axis=1)
+        return GrowthPaths(walk, np.full(n1, 2, np.int64))
+    b = np.arange(1, n0 + 1) / (n0 + 1)
+    target = np.maximum(np.searchsorted(b, a, side="right"), 1)  # 1-based C0 index
+    # Each C1 vertex k also covers the C0 vertices skipped since vertex k - 1;
+    # the last one covers the rest of C0.
+    prev = np.concatenate([[0], target[:-1]])
+    lo = np.where(prev + 1 <= target, prev + 1, target)
+    hi = target.copy()
+    hi[-1] = n0
+    reps = hi - lo + 1
+    k = np.repeat(np.arange(n1), reps)
+    j = np.arange(reps.sum()) - np.repeat(np.cumsum(reps) - reps, reps) + np.repeat(lo, reps)
+    ends = c0[j]
+    knots = [ends, proj[k], c1[1 + k]] if steps == 2 else [ends, c1[1 + k]]
+    walk = np.stack(knots, axis=1)
+    return GrowthPaths(walk, np.full(len(k), len(knots), np.int64))

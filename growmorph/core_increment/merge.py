@@ -1,0 +1,130 @@
+"""Merging (8.2.5): one ring with one vertex path per vertex.
+
+Weiler-Atherton style, we walk the core ring once. Core vertices that are
+not inside a contact chain stay fixed (intersection vertices and arcs where
+both outlines coincide); at the start of each part's contact chain its
+moving vertices are spliced in, in order along C1, and the walk resumes at
+the chain's end. C0's own vertices are not in the ring: they are the ends
+of the moving vertices' paths. Parts that touch the core in one point are
+spliced at that vertex (counter-clockwise order around it), each followed
+by a copy of the vertex.
+
+Timing (the thesis leaves it open) turns a part's topological steps into
+times in [0, 1]:
+
+- ``"steps"``: every step takes the same time; the longest path of the part
+  spans the whole interval and shorter ones finish earlier (growing starts
+  together, the vertices nearest the core settle first);
+- ``"arc"``: every vertex of the part moves at the same speed, the one with
+  the longest path for the whole interval.
+
+A vanishing part plays its growing paths backwards in time, so
+``morph(a, b).at(t)`` and ``morph(b, a).at(1 - t)`` are the same shape.
+The schedule places parts in time: ``"simultaneous"`` (the thesis: all in
+[0, 1]) or ``"sequential"`` (vanishing in [0, 1/2], growing in [1/2, 1];
+when only one kind of part exists it takes the whole interval).
+"""
+
+import numpy as np
+
+from ..errors import InvalidOptionError
+from ..paths import VertexPaths
+from .decompose import VANISH, Decomposition
+from .growing import GrowthPaths
+
+__all__ = ["SCHEDULES", "TIMINGS", "merge"]
+
+TIMINGS = ("steps", "arc")
+SCHEDULES = ("simultaneous", "sequential")
+
+
+def _times(g: GrowthPaths, timing: str) -> np.ndarray:
+    """(n, K) knot times in [0, 1] of growing paths, padded with the last time."""
+    k = g.points.shape[1]
+    q = np.arange(k)[None, :]
+    steps = np.minimum(q, g.counts[:, None] - 1).astype(np.float64)
+    if timing == "arc":
+        seg = np.linalg.norm(np.diff(g.points, axis=1), axis=2)  # padding adds zeros
+        cum = np.concatenate([np.zeros((len(g), 1)), np.cumsum(seg, axis=1)], axis=1)
+        longest = cum[:, -1].max() if len(g) else 0.0
+        if longest > 0:
+            return cum / longest
+    longest = steps[:, -1].max() if len(g) else 0.0
+    return steps / longest if longest > 0 else steps
+
+
+def _block(g: GrowthPaths, timing: str, vanish: bool, window) -> VertexPaths:
+    times = _times(g, timing)
+    points = g.points
+    if vanish:  # play the growing paths backwards; padding repeats the C0 end
+        k = points.shape[1]
+        rev = np.clip(g.counts[:, None] - 1 - np.arange(k)[None, :], 0, None)
+        rows = np.arange(len(g))[:, None]
+        times = 1.0 - times[rows, rev]
+        points = points[rows, rev]
+    lo, hi = window
+    return VertexPaths(lo + (hi - lo) * times, points, g.counts)
+
+
+def _fixed(points) -> VertexPaths:
+    p = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    return VertexPaths(np.tile([0.0, 1.0], (len(p), 1)), np.repeat(p[:, None], 2, axis=1))
+
+
+def merge(dec: Decomposition, growth: dict, timing: str = "steps",
+          schedule: str = "simultaneous") -> VertexPaths:
+    """Merge the parts of ``dec`` into the vertex paths of one ring.
+
+    Parameters
+    ----------
+    dec : Decomposition
+    growth : dict
+        ``part id -> GrowthPaths``; parts missing here are left out (they
+        stay at their C0, as if absent: used to look at one part alone).
+    timing : {'steps', 'arc'}
+    schedule : {'simultaneous', 'sequential'}
+
+    Returns
+    -------
+    VertexPaths
+        In ring order, counter-clockwise.
+    """
+    if timing not in TIMINGS:
+        raise InvalidOptionError(f"timing: expected one of {TIMINGS}, got {timing!r}")
+    if schedule not in SCHEDULES:
+        raise InvalidOptionError(f"schedule: expected one of {SCHEDULES}, got {schedule!r}")
+    parts = [p for p in dec.parts if p.id in growth]
+    windows = {VANISH: (0.0, 1.0), "grow": (0.0, 1.0)}
+    if schedule == "sequential" and len({p.kind for p in parts}) == 2:
+        windows = {VANISH: (0.0, 0.5), "grow": (0.5, 1.0)}
+    core = dec.core
+    n = len(core)
+    covered = np.zeros(n, bool)  # core vertices strictly inside a contact chain
+    starts = {}
+    for p in parts:
+        a, b = p.span
+        covered[np.arange(a + 1, b) % n] = True
+        starts.setdefault(a % n, []).append(p)  # parts are in splice order already
+    if covered.all():  # a cut part covers the ring; walk from the cut
+        first = parts[0].span[0] % n
+    else:
+        first = int(np.flatnonzero(~covered)[0])
+    blocks = []
+    i = first
+    while True:
+        blocks.append(_fixed(core[i]))
+        jump = None
+        for p in starts.get(i, ()):
+            g = growth[p.id]
+            if len(g):
+                blocks.append(_block(g, timing, p.kind == VANISH, windows[p.kind]))
+            if p.contact in ("point", "cut"):
+                blocks.append(_fixed(core[i]))  # the loop closes at the same vertex
+            if p.contact in ("chain", "cut"):
+                jump = p.span[1] % n
+        i = (i + 1) % n if jump is None else jump
+        while covered[i] and i != first:
+            i = (i + 1) % n
+        if i == first:
+            break
+    return VertexPaths.concatenate(blocks)

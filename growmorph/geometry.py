@@ -1,0 +1,218 @@
+"""Rings: conversion and validation, orientation, resampling, crossings.
+
+A *ring* is an ``(N, 2) float64`` array: x right, y up, counter-clockwise,
+with no repeated closing vertex. Every public function that takes a shape
+accepts an ``(N, 2)`` array-like or a shapely ``Polygon`` and converts it
+with :func:`as_ring` on entry; the caller's array is never changed.
+"""
+
+import numpy as np
+import shapely
+from shapely.geometry import Polygon
+
+from .errors import InvalidOptionError, InvalidShapeError, UnsupportedShapeError
+from .tolerance import scale_of, tol
+
+__all__ = [
+    "as_ring",
+    "crossing_frames",
+    "proper_crossings",
+    "resample",
+    "ring_polygon",
+    "signed_area",
+]
+
+
+def signed_area(ring) -> float:
+    """Shoelace area: positive for a counter-clockwise ring."""
+    p = np.asarray(ring, dtype=np.float64)
+    x, y = p[:, 0], p[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+
+
+def ring_polygon(ring) -> Polygon:
+    """The shapely polygon of a ring (no copy of the ring is kept)."""
+    return Polygon(np.asarray(ring, dtype=np.float64))
+
+
+def as_ring(shape, name: str = "shape") -> np.ndarray:
+    """Convert and check a simple polygon; return a new normalised ring.
+
+    Parameters
+    ----------
+    shape : (N, 2) array-like or shapely.geometry.Polygon
+        The outline. A closing vertex equal to the first is dropped,
+        consecutive duplicate vertices are merged, and the ring is made
+        counter-clockwise.
+    name : str
+        How the shape is called in error messages ("source", "target").
+
+    Returns
+    -------
+    ring : (M, 2) float64
+        A new array; ``shape`` itself is never modified.
+
+    Raises
+    ------
+    InvalidShapeError
+        Checked in this order: type, ndim, shape, finite values, at least
+        three distinct vertices, non-zero area, simple outline.
+    UnsupportedShapeError
+        A polygon with holes.
+
+    Examples
+    --------
+    >>> as_ring([[0, 0], [0, 1], [1, 0]]).tolist()   # clockwise in, ccw out
+    [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]
+    """
+    if isinstance(shape, shapely.Geometry):
+        if not isinstance(shape, Polygon):
+            raise InvalidShapeError(
+                f"{name}: expected a Polygon or an (N, 2) array, got a {shape.geom_type}"
+            )
+        if len(shape.interiors):
+            raise UnsupportedShapeError(
+                f"{name}: the polygon has {len(shape.interiors)} hole(s); growmorph takes "
+                "simple polygons without holes for now: pass the exterior ring only"
+            )
+        if shape.is_empty:
+            raise InvalidShapeError(f"{name}: the polygon is empty")
+        shape = np.asarray(shape.exterior.coords)
+    try:
+        pts = np.array(shape, dtype=np.float64)  # a copy: the caller's array stays as it was
+    except (TypeError, ValueError) as err:
+        raise InvalidShapeError(
+            f"{name}: expected an (N, 2) array of numbers, got {type(shape).__name__}"
+        ) from err
+    if pts.ndim != 2:
+        raise InvalidShapeError(f"{name}: expected a 2-d (N, 2) array, got ndim={pts.ndim}")
+    if pts.shape[1] != 2:
+        raise InvalidShapeError(f"{name}: expected shape (N, 2), got {pts.shape}")
+    if not np.isfinite(pts).all():
+        bad = int(np.flatnonzero(~np.isfinite(pts).all(axis=1))[0])
+        raise InvalidShapeError(f"{name}: vertex {bad} is not finite ({pts[bad].tolist()})")
+    keep = np.any(pts != np.roll(pts, 1, axis=0), axis=1)  # drops closing and repeated vertices
+    if len(pts) and not keep.any():
+        keep[0] = True
+    pts = pts[keep]
+    if len(pts) < 3:
+        raise InvalidShapeError(
+            f"{name}: a polygon needs at least 3 distinct vertices, {len(pts)} provided"
+        )
+    area = signed_area(pts)
+    if abs(area) <= tol.area * scale_of(pts) ** 2:
+        raise InvalidShapeError(f"{name}: the polygon has zero area (all vertices on a line?)")
+    if area < 0:
+        pts = pts[::-1].copy()
+    poly = Polygon(pts)
+    if not poly.is_valid:
+        raise InvalidShapeError(
+            f"{name}: the outline is not simple ({shapely.is_valid_reason(poly)}); "
+            "remove the self-intersection or loop"
+        )
+    return pts
+
+
+def resample(ring, edge_length: float) -> np.ndarray:
+    """Subdivide edges so that no edge is longer than ``edge_length``.
+
+    The thesis (8.2.6) resamples both outlines to equal edge length before
+    decomposition. We keep every original vertex and split each longer edge
+    into equal pieces, so the outline (and hence the morph's end shapes) is
+    exactly preserved while long straight edges get vertices as dense as
+    the rest.
+
+    Parameters
+    ----------
+    ring : (N, 2) float64
+    edge_length : float
+        Largest edge length after resampling, > 0.
+
+    Returns
+    -------
+    (M, 2) float64, M >= N
+    """
+    if not (np.isfinite(edge_length) and edge_length > 0):
+        raise InvalidOptionError(f"resample: expected an edge length > 0, got {edge_length!r}")
+    p = np.asarray(ring, dtype=np.float64)
+    d = np.roll(p, -1, axis=0) - p
+    pieces = np.maximum(1, np.ceil(np.hypot(d[:, 0], d[:, 1]) / edge_length).astype(np.int64))
+    start = np.repeat(np.arange(len(p)), pieces)
+    frac = np.arange(pieces.sum()) - np.repeat(np.cumsum(pieces) - pieces, pieces)
+    frac = frac / np.repeat(pieces, pieces)
+    return p[start] + frac[:, None] * d[start]
+
+
+def _crossing_pairs(ring, scale):
+    """Index pairs (a, b) of non-adjacent edges of ``ring`` that cross properly."""
+    p = ring
+    q = np.roll(ring, -1, axis=0)
+    n = len(p)
+    lo = np.minimum(p, q)
+    hi = np.maximum(p, q)
+    order = np.argsort(lo[:, 0], kind="stable")
+    xs = lo[order, 0]
+    upto = np.searchsorted(xs, hi[order, 0], side="right")
+    counts = np.maximum(upto - np.arange(n) - 1, 0)
+    total = int(counts.sum())
+    if total == 0:
+        return np.empty((0, 2), np.int64)
+    first = np.repeat(np.arange(n), counts)
+    second = np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts) + first + 1
+    a, b = order[first], order[second]
+    keep = (lo[a, 1] <= hi[b, 1]) & (lo[b, 1] <= hi[a, 1])
+    gap = (a - b) % n
+    keep &= (gap != 1) & (gap != n - 1)
+    a, b = a[keep], b[keep]
+    da = q[a] - p[a]
+    db = q[b] - p[b]
+
+    def cross(u, v):
+        return u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]
+
+    # A point counts as on a line when it is within tol.collinear * scale of it.
+    eps_a = tol.collinear * scale * np.hypot(da[:, 0], da[:, 1])
+    eps_b = tol.collinear * scale * np.hypot(db[:, 0], db[:, 1])
+    o1 = cross(da, p[b] - p[a])
+    o2 = cross(da, q[b] - p[a])
+    o3 = cross(db, p[a] - p[b])
+    o4 = cross(db, q[a] - p[b])
+    proper = (((o1 > eps_a) & (o2 < -eps_a)) | ((o1 < -eps_a) & (o2 > eps_a))) & (
+        ((o3 > eps_b) & (o4 < -eps_b)) | ((o3 < -eps_b) & (o4 > eps_b))
+    )
+    return np.column_stack([a[proper], b[proper]])
+
+
+def proper_crossings(ring, scale: float | None = None) -> int:
+    """Number of proper crossings of a closed ring.
+
+    A proper crossing is two non-adjacent edges that cross transversally.
+    Touching, shared vertices, and collinear overlapping (collapsed) edges do
+    not count: growth methods stack vertices on core arcs by design, and those
+    are invisible when the shape is filled.
+
+    Parameters
+    ----------
+    ring : (N, 2) array-like
+    scale : float, optional
+        Size used for the collinearity tolerance; by default the ring's own.
+    """
+    p = np.asarray(ring, dtype=np.float64)
+    if len(p) < 4:
+        return 0
+    return len(_crossing_pairs(p, scale_of(p) if scale is None else scale))
+
+
+def crossing_frames(frames, inner_only: bool = True) -> np.ndarray:
+    """Proper crossings per frame of a ``(T, M, 2)`` stack (see :func:`proper_crossings`).
+
+    With ``inner_only`` the first and last frame are reported as 0: they are
+    the input shapes, simple by construction.
+    """
+    f = np.asarray(frames, dtype=np.float64)
+    scale = scale_of(f.reshape(-1, 2))
+    out = np.zeros(len(f), dtype=np.int64)
+    rng = range(1, len(f) - 1) if inner_only else range(len(f))
+    for i in rng:
+        out[i] = proper_crossings(f[i], scale)
+    return out

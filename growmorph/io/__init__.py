@@ -1,0 +1,1 @@
+"""Reading and writing shapes and morphs (SVG, raster images)."""

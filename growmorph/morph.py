@@ -1,0 +1,135 @@
+"""The morph abstraction shared by every method, 2D and 3D.
+
+A :class:`Morph` is a function of time: ``at(t)`` gives the ``(M, D)``
+vertices at ``t`` and ``frames(n)`` a ``(n, M, D)`` stack. ``M`` is the same
+for every ``t``, so frames can be exported as one SMIL animation or as
+morph targets. Methods made of vertex paths are :class:`PathMorph`; others
+(Sederberg's edge-angle method) subclass :class:`Morph` and implement
+``_evaluate``.
+"""
+
+import numpy as np
+
+from .errors import InvalidOptionError
+from .paths import INTERPOLATIONS, VertexPaths
+
+__all__ = ["Morph", "PathMorph"]
+
+
+class Morph:
+    """A shape transformation from ``source`` (t = 0) to ``target`` (t = 1).
+
+    Attributes
+    ----------
+    source, target : (N, 2) float64
+        The input shapes, normalised (counter-clockwise rings).
+    method : str
+        Name of the method that made the morph.
+    meta : dict
+        Diagnostics of the method (for core-increment: the decomposition).
+    topology : (M,) int64
+        For 2D the vertex order of the one ring, ``arange(M)``; for meshes a
+        face array.
+    clamp : bool
+        Whether ``t`` outside [0, 1] is clamped (growth methods do).
+    """
+
+    clamp = True
+
+    def __init__(self, source, target, method: str, meta: dict | None = None):
+        self.source = source
+        self.target = target
+        self.method = method
+        self.meta = {} if meta is None else meta
+
+    # -- the interface every method implements ---------------------------------
+    @property
+    def n_vertices(self) -> int:
+        raise NotImplementedError
+
+    def _evaluate(self, ts: np.ndarray) -> np.ndarray:
+        """(T, M, D) positions at the (already checked) times ``ts``."""
+        raise NotImplementedError
+
+    # -- shared front ---------------------------------------------------------
+    @property
+    def topology(self) -> np.ndarray:
+        return np.arange(self.n_vertices)
+
+    def _times(self, ts) -> np.ndarray:
+        ts = np.asarray(ts, dtype=np.float64)
+        if not np.isfinite(ts).all():
+            raise InvalidOptionError(f"t: expected finite times, got {ts.ravel()[:5].tolist()}")
+        return np.clip(ts, 0.0, 1.0) if self.clamp else ts
+
+    def at(self, t) -> np.ndarray:
+        """Vertices at time ``t``.
+
+        Parameters
+        ----------
+        t : float or (T,) array-like
+            Times in [0, 1] (clamped to it for growth methods).
+
+        Returns
+        -------
+        (M, D) float64 for a scalar ``t``, (T, M, D) for an array.
+        """
+        ts = self._times(t)
+        out = self._evaluate(np.atleast_1d(ts).ravel())
+        return out[0] if ts.ndim == 0 else out.reshape(ts.shape + out.shape[1:])
+
+    def frames(self, n_or_ts=21) -> np.ndarray:
+        """``(n, M, D)`` frames at ``linspace(0, 1, n)``, or at the times given.
+
+        Parameters
+        ----------
+        n_or_ts : int or (T,) array-like
+            A number of frames (>= 1; one frame is ``t = 0``) or the times.
+        """
+        if np.ndim(n_or_ts) == 0 and isinstance(n_or_ts, (int, np.integer)):
+            if n_or_ts < 1:
+                raise InvalidOptionError(f"frames: expected at least 1 frame, got {n_or_ts}")
+            ts = np.linspace(0.0, 1.0, int(n_or_ts))
+        else:
+            ts = np.atleast_1d(self._times(n_or_ts)).ravel()
+        return self._evaluate(self._times(ts))
+
+    def _repr_svg_(self) -> str:
+        from .io.svg_out import filmstrip_svg
+
+        return filmstrip_svg(self.frames(5))
+
+    def __repr__(self) -> str:
+        return (f"<{type(self).__name__} method={self.method!r} vertices={self.n_vertices} "
+                f"source={len(self.source)} target={len(self.target)}>")
+
+
+class PathMorph(Morph):
+    """A morph made of vertex paths: one ring of ``M`` vertices, each on a path.
+
+    Parameters
+    ----------
+    source, target : (N, 2) float64
+    paths : VertexPaths
+        One path per vertex of the ring, in ring order.
+    method : str
+    interpolation : {'linear', 'cubic'}
+    meta : dict, optional
+    """
+
+    def __init__(self, source, target, paths: VertexPaths, method: str,
+                 interpolation: str = "linear", meta: dict | None = None):
+        if interpolation not in INTERPOLATIONS:
+            raise InvalidOptionError(
+                f"interpolation: expected one of {INTERPOLATIONS}, got {interpolation!r}"
+            )
+        super().__init__(source, target, method, meta)
+        self.paths = paths
+        self.interpolation = interpolation
+
+    @property
+    def n_vertices(self) -> int:
+        return len(self.paths)
+
+    def _evaluate(self, ts):
+        return self.paths.evaluate(ts, self.interpolation)
