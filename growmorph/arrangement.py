@@ -14,7 +14,7 @@ import numpy as np
 import shapely
 from shapely.geometry import MultiLineString
 
-from .geometry import ring_polygon, signed_area
+from .geometry import ring_polygon
 
 __all__ = ["Arrangement", "arrange"]
 
@@ -37,6 +37,8 @@ class Arrangement:
         Whether the face lies in the first / second shape.
     owner : dict
         ``(u, v) -> face`` for every half-edge with its face on the left.
+    half_edges : list of list of (int, int)
+        Per face its half-edges.
     """
 
     points: np.ndarray
@@ -46,24 +48,34 @@ class Arrangement:
     in_a: np.ndarray
     in_b: np.ndarray
     owner: dict
+    half_edges: list
 
     def cycles(self, face):
         return [self.shells[face], *self.holes[face]]
 
     def neighbours(self, face):
         """Faces sharing at least one edge with ``face``."""
-        out = set()
-        for cyc in self.cycles(face):
-            for u, v in zip(cyc, np.roll(cyc, -1)):
-                g = self.owner.get((int(v), int(u)))
-                if g is not None and g != face:
-                    out.add(g)
+        owner = self.owner
+        out = {owner.get((v, u)) for u, v in self.half_edges[face]}
+        out.discard(None)
+        out.discard(face)
         return out
 
 
-def _coords(ring):
-    c = np.asarray(ring.coords)[:-1]
-    return c
+def _interior_points(faces):
+    """A point strictly inside each face.
+
+    GEOS's ``point_on_surface`` can return a boundary vertex when its scan
+    line passes through vertices; then we take the centroid of the face's
+    largest triangle of a constrained Delaunay triangulation instead.
+    """
+    reps = shapely.point_on_surface(faces)
+    bad = np.flatnonzero(~shapely.contains_properly(faces, reps))
+    for i in bad:
+        tris = shapely.get_parts(shapely.constrained_delaunay_triangles(faces[i]))
+        if len(tris):
+            reps[i] = shapely.centroid(tris[np.argmax(shapely.area(tris))])
+    return reps
 
 
 def arrange(ring_a, ring_b) -> Arrangement:
@@ -76,33 +88,33 @@ def arrange(ring_a, ring_b) -> Arrangement:
     """
     closed = [np.vstack([r, r[:1]]) for r in (ring_a, ring_b)]
     noded = shapely.node(MultiLineString(closed))
-    faces = shapely.get_parts(shapely.polygonize(shapely.get_parts(noded)))
-    rings = []
-    for f in faces:
-        shell = _coords(f.exterior)
-        if signed_area(shell) < 0:
-            shell = shell[::-1]
-        holes = []
-        for h in f.interiors:
-            c = _coords(h)
-            holes.append(c[::-1] if signed_area(c) > 0 else c)
-        rings.append((shell, holes))
-    allpts = np.concatenate([c for s, hs in rings for c in (s, *hs)]) if rings else np.empty((0, 2))
-    points, inverse = np.unique(allpts, axis=0, return_inverse=True)
-    inverse = inverse.ravel()
-    shells, holes, owner = [], [], {}
-    pos = 0
-    for fi, (s, hs) in enumerate(rings):
-        cycs = []
-        for c in (s, *hs):
-            ids = inverse[pos:pos + len(c)].astype(np.int64)
-            pos += len(c)
-            cycs.append(ids)
-            for u, v in zip(ids.tolist(), np.roll(ids, -1).tolist()):
-                owner[(u, v)] = fi
+    # Shells counter-clockwise, holes clockwise: every face on the left of its half-edges.
+    faces = shapely.orient_polygons(shapely.get_parts(shapely.polygonize(shapely.get_parts(noded))))
+    n_holes = shapely.get_num_interior_rings(faces)
+    rings = shapely.get_rings(faces)  # per face: shell, then its holes
+    sizes = shapely.get_num_coordinates(rings)
+    coords = shapely.get_coordinates(rings)
+    keep = np.ones(len(coords), bool)
+    keep[np.cumsum(sizes) - 1] = False  # drop each ring's closing vertex
+    points, inverse = np.unique(coords[keep], axis=0, return_inverse=True)
+    inverse = inverse.ravel().astype(np.int64)
+    bounds = np.concatenate([[0], np.cumsum(sizes - 1)])
+    cycles = [inverse[bounds[i]:bounds[i + 1]] for i in range(len(sizes))]
+    shells, holes, owner, half_edges = [], [], {}, []
+    r = 0
+    for fi, nh in enumerate(n_holes.tolist()):
+        cycs = cycles[r:r + 1 + nh]
+        r += 1 + nh
+        edges = []
+        for ids in cycs:
+            lst = ids.tolist()
+            edges.extend(zip(lst, lst[1:] + lst[:1]))
+        for e in edges:
+            owner[e] = fi
         shells.append(cycs[0])
         holes.append(cycs[1:])
-    reps = shapely.point_on_surface(faces)
+        half_edges.append(edges)
+    reps = _interior_points(faces)
     xs, ys = shapely.get_x(reps), shapely.get_y(reps)
     pa, pb = ring_polygon(ring_a), ring_polygon(ring_b)
     shapely.prepare(pa)
@@ -115,4 +127,5 @@ def arrange(ring_a, ring_b) -> Arrangement:
         in_a=shapely.contains_xy(pa, xs, ys),
         in_b=shapely.contains_xy(pb, xs, ys),
         owner=owner,
+        half_edges=half_edges,
     )

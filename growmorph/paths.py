@@ -57,10 +57,7 @@ class VertexPaths:
         self.points = points
         self.counts = counts
         self._slopes = None  # PCHIP slopes, computed on first cubic evaluation
-        # Row offsets keep every row in its own interval of one sorted array,
-        # so one searchsorted finds the segment of every (vertex, time).
-        self._offset = 2.0 * np.arange(m, dtype=np.float64)
-        self._flat = (times + self._offset[:, None]).ravel()
+        self._seg = None  # segment table, computed on first evaluation
 
     @classmethod
     def from_lists(cls, times, points):
@@ -113,6 +110,24 @@ class VertexPaths:
         seg = np.diff(self.points, axis=1)
         return np.linalg.norm(seg, axis=2).sum(axis=1)  # padding adds zero-length steps
 
+    def segment_index(self, ts) -> np.ndarray:
+        """``(T, M)`` index of the segment each vertex is on at each sorted time.
+
+        Segment ``j`` joins knots ``j`` and ``j + 1``; before the first knot a
+        vertex is on segment 0, after the last on segment ``count - 2``. The
+        index is the number of inner knots (1 .. count - 2) at or before t,
+        counted for all vertices at once: each inner knot adds one from the
+        first frame at or after it on (a histogram, then a running sum).
+        """
+        m, k = self.times.shape
+        nt = len(ts)
+        q = np.arange(k)[None, :]
+        inner = (q >= 1) & (q < (self.counts - 1)[:, None])
+        rows = np.broadcast_to(np.arange(m)[:, None], (m, k))[inner]
+        first = np.searchsorted(ts, self.times[inner], side="left")
+        hist = np.bincount(first * m + rows, minlength=(nt + 1) * m).reshape(nt + 1, m)
+        return np.cumsum(hist[:nt], axis=0, dtype=np.intp)
+
     def evaluate(self, ts, interpolation: str = "linear") -> np.ndarray:
         """Positions at times ``ts``: ``(T, M, D)`` float64.
 
@@ -127,37 +142,65 @@ class VertexPaths:
             )
         ts = np.asarray(ts, dtype=np.float64).ravel()
         m, k = self.times.shape
-        nt = len(ts)
         if m == 0:
-            return np.empty((nt, 0, self.dim))
-        keys = (self._offset[:, None] + ts[None, :]).ravel()  # (M*T,), sorted row by row
-        base = np.repeat(np.arange(m) * k, nt)
-        j = np.searchsorted(self._flat, keys, side="right") - 1 - base
-        np.clip(j, 0, np.repeat(self.counts - 2, nt), out=j)
-        i0 = base + j
-        tflat = self.times.ravel()
-        t0 = tflat[i0]
-        h = tflat[i0 + 1] - t0
-        tq = np.tile(ts, m)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            u = np.where(h > 0, (tq - t0) / h, 1.0)
-        np.clip(u, 0.0, 1.0, out=u)
-        pflat = self.points.reshape(m * k, -1)
-        p0 = pflat[i0]
-        p1 = pflat[i0 + 1]
+            return np.empty((len(ts), 0, self.dim))
+        order = None
+        if len(ts) > 1 and (np.diff(ts) < 0).any():
+            order = np.argsort(ts, kind="stable")
+            ts = ts[order]
+        i0 = self.segment_index(ts) + (np.arange(m) * k)[None, :]  # (T, M) into flat knots
+        start, length, p0, vel = self._segments()
+        # np.take gathers rows much faster than fancy indexing does
+        t0 = np.take(start, i0)
+        h = np.take(length, i0)
+        dt = ts[:, None] - t0
+        np.maximum(dt, 0.0, out=dt)  # rests before its first knot
+        np.minimum(dt, h, out=dt)  # and after its last
         if interpolation == "linear":
-            out = p0 + u[:, None] * (p1 - p0)
+            # Per coordinate on contiguous (T, M) arrays: broadcasting over a
+            # trailing axis of 2 is several times slower.
+            out = np.empty((len(ts), m, self.dim))
+            for c in range(self.dim):
+                oc = np.take(p0[c], i0)
+                oc += dt * np.take(vel[c], i0)
+                out[:, :, c] = oc
         else:
-            sflat = self._pchip_slopes().reshape(m * k, -1)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                u = np.where(h > 0, dt / h, 1.0)
+            s = self._pchip_slopes().reshape(m * k, -1)
+            pflat = self.points.reshape(m * k, -1)
             u2 = u * u
             u3 = u2 * u
-            h00 = 2 * u3 - 3 * u2 + 1
-            h10 = u3 - 2 * u2 + u
+            # Hermite basis with h00 = 1 - h01, written so that a vertex at rest
+            # (equal knots, zero slopes) stays exactly where it is.
             h01 = -2 * u3 + 3 * u2
-            h11 = u3 - u2
-            out = (h00[:, None] * p0 + h01[:, None] * p1
-                   + (h * h10)[:, None] * sflat[i0] + (h * h11)[:, None] * sflat[i0 + 1])
-        return out.reshape(m, nt, -1).transpose(1, 0, 2).copy()
+            h10 = (u3 - 2 * u2 + u) * h
+            h11 = (u3 - u2) * h
+            i1 = i0 + 1
+            p0 = np.take(pflat, i0, axis=0)
+            out = (p0 + h01[:, :, None] * (np.take(pflat, i1, axis=0) - p0)
+                   + h10[:, :, None] * np.take(s, i0, axis=0)
+                   + h11[:, :, None] * np.take(s, i1, axis=0))
+        if order is not None:
+            out = out[np.argsort(order)]
+        return out
+
+    def _segments(self):
+        """Per knot (flat): segment start time, duration, start point, velocity (cached)."""
+        if self._seg is None:
+            m, k = self.times.shape
+            d = self.dim
+            h = np.zeros((m, k))
+            h[:, :-1] = np.diff(self.times, axis=1)
+            step = np.zeros((m, k, d))
+            step[:, :-1] = np.diff(self.points, axis=1)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                vel = np.where(h[:, :, None] > 0, step / h[:, :, None], 0.0)
+            # Coordinates first: (D, M*K), each a contiguous array.
+            self._seg = (self.times.ravel(), h.ravel(),
+                         np.ascontiguousarray(self.points.reshape(m * k, d).T),
+                         np.ascontiguousarray(vel.reshape(m * k, d).T))
+        return self._seg
 
     def _pchip_slopes(self) -> np.ndarray:
         """Fritsch-Carlson monotone slopes per knot, (M, K, D); padding gets 0."""

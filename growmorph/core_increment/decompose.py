@@ -293,8 +293,7 @@ def _boundary_cycles(arr: Arrangement, comp, exclude=frozenset()) -> list:
         return arr.cycles(next(iter(comp)))
     half = set()
     for f in comp:
-        for c in arr.cycles(f):
-            half.update(zip(c.tolist(), np.roll(c, -1).tolist()))
+        half.update(arr.half_edges[f])
     bnd = [h for h in half if (h[1], h[0]) not in half and h not in exclude]
     out = defaultdict(list)
     for u, v in bnd:

@@ -53,7 +53,8 @@ def _times(g: GrowthPaths, timing: str) -> np.ndarray:
     return steps / longest if longest > 0 else steps
 
 
-def _block(g: GrowthPaths, timing: str, vanish: bool, window) -> VertexPaths:
+def _block(g: GrowthPaths, timing: str, vanish: bool, window):
+    """(times, points, counts) of one part's moving vertices in global time."""
     times = _times(g, timing)
     points = g.points
     if vanish:  # play the growing paths backwards; padding repeats the C0 end
@@ -63,12 +64,33 @@ def _block(g: GrowthPaths, timing: str, vanish: bool, window) -> VertexPaths:
         times = 1.0 - times[rows, rev]
         points = points[rows, rev]
     lo, hi = window
-    return VertexPaths(lo + (hi - lo) * times, points, g.counts)
+    return lo + (hi - lo) * times, points, g.counts
 
 
-def _fixed(points) -> VertexPaths:
-    p = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-    return VertexPaths(np.tile([0.0, 1.0], (len(p), 1)), np.repeat(p[:, None], 2, axis=1))
+def _stack(pieces) -> VertexPaths:
+    """One VertexPaths from blocks and fixed points (ring order), padded once."""
+    m = sum(len(c) if c is not None else len(p) for _, p, c in pieces)
+    k = max([2] + [t.shape[1] for t, _, c in pieces if c is not None])
+    times = np.empty((m, k))
+    points = np.empty((m, k, 2))
+    counts = np.empty(m, np.int64)
+    r = 0
+    for t, p, c in pieces:
+        if c is None:  # fixed vertices: two equal knots
+            n = len(p)
+            times[r:r + n, 0] = 0.0
+            times[r:r + n, 1:] = 1.0
+            points[r:r + n] = p[:, None, :]
+            counts[r:r + n] = 2
+        else:
+            n, kk = t.shape
+            times[r:r + n, :kk] = t
+            times[r:r + n, kk:] = t[:, -1:]
+            points[r:r + n, :kk] = p
+            points[r:r + n, kk:] = p[:, -1:]
+            counts[r:r + n] = c
+        r += n
+    return VertexPaths(times, points, counts)
 
 
 def merge(dec: Decomposition, growth: dict, timing: str = "steps",
@@ -109,17 +131,25 @@ def merge(dec: Decomposition, growth: dict, timing: str = "steps",
         first = parts[0].span[0] % n
     else:
         first = int(np.flatnonzero(~covered)[0])
-    blocks = []
+    pieces = []  # (times, points, counts), or (None, fixed points, None)
+    fixed = []
+
+    def flush():
+        if fixed:
+            pieces.append((None, core[fixed], None))
+            fixed.clear()
+
     i = first
     while True:
-        blocks.append(_fixed(core[i]))
+        fixed.append(i)
         jump = None
         for p in starts.get(i, ()):
             g = growth[p.id]
             if len(g):
-                blocks.append(_block(g, timing, p.kind == VANISH, windows[p.kind]))
+                flush()
+                pieces.append(_block(g, timing, p.kind == VANISH, windows[p.kind]))
             if p.contact in ("point", "cut"):
-                blocks.append(_fixed(core[i]))  # the loop closes at the same vertex
+                fixed.append(i)  # the loop closes at the same vertex
             if p.contact in ("chain", "cut"):
                 jump = p.span[1] % n
         i = (i + 1) % n if jump is None else jump
@@ -127,4 +157,5 @@ def merge(dec: Decomposition, growth: dict, timing: str = "steps",
             i = (i + 1) % n
         if i == first:
             break
-    return VertexPaths.concatenate(blocks)
+    flush()
+    return _stack(pieces)

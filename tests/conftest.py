@@ -1,0 +1,65 @@
+"""Shared test helpers: shape factories (fresh arrays every call) and region checks."""
+
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+import shapely
+from shapely.geometry import Polygon
+
+REPO = Path(__file__).resolve().parents[1]
+DEV_PAIRS = Path(os.environ.get("GROWMORPH_DEV_PAIRS",
+                                REPO.parent / "shared" / "corpus" / "dev_pairs.json"))
+
+
+def region(ring):
+    """The filled region of a (possibly weakly simple) ring; spikes of zero width drop out."""
+    poly = Polygon(ring)
+    if poly.is_valid:
+        return poly
+    fixed = shapely.make_valid(poly)
+    return shapely.union_all([g for g in shapely.get_parts(fixed)
+                              if g.geom_type in ("Polygon", "MultiPolygon")])
+
+
+def region_error(ring, reference) -> float:
+    """Area of the symmetric difference, relative to the reference's area."""
+    ref = Polygon(reference)
+    return region(ring).symmetric_difference(ref).area / ref.area
+
+
+def square(x=0.0, y=0.0, s=2.0):
+    return np.array([[x, y], [x + s, y], [x + s, y + s], [x, y + s]], dtype=np.float64)
+
+
+def star(n=12, r_in=0.5, r_out=1.0, x=0.0, y=0.0, phase=0.0):
+    a = phase + np.linspace(0, 2 * np.pi, 2 * n, endpoint=False)
+    r = np.where(np.arange(2 * n) % 2 == 0, r_out, r_in)
+    return np.column_stack([x + r * np.cos(a), y + r * np.sin(a)])
+
+
+def circle(n=32, r=1.0, x=0.0, y=0.0):
+    a = np.linspace(0, 2 * np.pi, n, endpoint=False)
+    return np.column_stack([x + r * np.cos(a), y + r * np.sin(a)])
+
+
+def spiral_arm(turns=1.5, n=60, width=0.12):
+    """A core disc with one curled arm (the thesis's spiral part, 8.3.1)."""
+    s = np.linspace(0, 1, n)
+    ang = 2 * np.pi * turns * s
+    rad = 1.0 + 1.5 * s
+    centre = np.column_stack([rad * np.cos(ang), rad * np.sin(ang)])
+    tangent = np.gradient(centre, axis=0)
+    normal = np.column_stack([-tangent[:, 1], tangent[:, 0]])
+    normal /= np.linalg.norm(normal, axis=1)[:, None]
+    w = width * (1 - 0.9 * s)[:, None]
+    return np.vstack([centre - w * normal, (centre + w * normal)[::-1]])
+
+
+@pytest.fixture
+def dev_pairs():
+    if not DEV_PAIRS.exists():
+        pytest.skip(f"dev corpus not found at {DEV_PAIRS} (set GROWMORPH_DEV_PAIRS)")
+    return json.loads(DEV_PAIRS.read_text())["pairs"]

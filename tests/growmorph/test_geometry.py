@@ -1,0 +1,76 @@
+import numpy as np
+import pytest
+from shapely.geometry import Polygon
+
+from growmorph import (InvalidShapeError, UnsupportedShapeError, as_ring, proper_crossings,
+                       resample)
+from growmorph.geometry import crossing_frames, signed_area
+
+from ..conftest import square
+
+
+def test_as_ring_orients_ccw_and_drops_closing_vertex():
+    cw = [[0, 0], [0, 1], [1, 1], [1, 0], [0, 0]]
+    ring = as_ring(cw)
+    assert ring.shape == (4, 2) and ring.dtype == np.float64
+    assert signed_area(ring) == pytest.approx(1.0)
+
+
+def test_as_ring_does_not_change_the_callers_array():
+    a = square()[::-1].copy()
+    before = a.copy()
+    as_ring(a)
+    np.testing.assert_array_equal(a, before)
+
+
+def test_as_ring_accepts_polygons_and_rejects_holes():
+    ring = as_ring(Polygon(square()))
+    assert len(ring) == 4
+    holed = Polygon(square(s=4), [square(1, 1, 1)[::-1]])
+    with pytest.raises(UnsupportedShapeError, match="hole"):
+        as_ring(holed)
+
+
+@pytest.mark.parametrize("bad, match", [
+    ("abc", "numbers"),
+    ([[0, 0, 0], [1, 0, 0], [0, 1, 0]], r"shape \(N, 2\)"),
+    ([1.0, 2.0, 3.0], "ndim"),
+    ([[0, 0], [1, np.nan], [0, 1]], "not finite"),
+    ([[0, 0], [1, 0]], "at least 3"),
+    ([[0, 0], [1, 0], [1, 0], [0, 0]], "at least 3"),
+    ([[0, 0], [1, 0], [2, 0]], "zero area"),
+    ([[0, 0], [4, 0], [4, 4], [0, 4], [2, -1]], "not simple"),
+    ([["a", "b"], ["c", "d"], ["e", "f"]], "numbers"),
+])
+def test_as_ring_rejects_bad_input_with_a_message(bad, match):
+    with pytest.raises(InvalidShapeError, match=match):
+        as_ring(bad, "source")
+
+
+def test_resample_keeps_every_vertex_and_bounds_edges():
+    ring = square(s=3.0)
+    out = resample(ring, 0.7)
+    edges = np.linalg.norm(np.roll(out, -1, axis=0) - out, axis=1)
+    assert edges.max() <= 0.7 + 1e-12
+    for v in ring:  # the outline is kept exactly
+        assert (np.abs(out - v).sum(axis=1) == 0).any()
+    assert Polygon(out).symmetric_difference(Polygon(ring)).area < 1e-12
+
+
+def test_crossings_known_answers():
+    eight = [[0, 0], [2, 2], [2, 0], [0, 2]]  # a figure eight (bow tie)
+    assert proper_crossings(eight) == 1
+    assert proper_crossings(square()) == 0
+    # A zero-width spike folded back on itself and vertices stacked on an edge
+    spike = [[0, 0], [2, 0], [2, 1], [3, 1], [2, 1], [2, 2], [0, 2], [1, 2], [1, 2]]
+    assert proper_crossings(spike) == 0
+    # Touching at a vertex is not a crossing
+    touch = [[0, 0], [2, 0], [1, 1], [2, 2], [0, 2], [1, 1]]
+    assert proper_crossings(touch) == 0
+
+
+def test_crossing_frames_skips_endpoints():
+    eight = np.array([[0, 0], [2, 2], [2, 0], [0, 2]], float)
+    frames = np.stack([eight, eight, eight])
+    np.testing.assert_array_equal(crossing_frames(frames), [0, 1, 0])
+    np.testing.assert_array_equal(crossing_frames(frames, inner_only=False), [1, 1, 1])

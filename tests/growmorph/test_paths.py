@@ -1,0 +1,78 @@
+import numpy as np
+import pytest
+from scipy.interpolate import PchipInterpolator
+
+from growmorph import InvalidOptionError, VertexPaths
+
+
+def two_paths():
+    return VertexPaths.from_lists(
+        [[0.0, 1.0], [0.2, 0.5, 0.8]],
+        [[[0, 0], [2, 0]], [[0, 0], [1, 1], [2, 0]]],
+    )
+
+
+def test_linear_knots_and_rests():
+    vp = two_paths()
+    out = vp.evaluate([0.0, 0.1, 0.5, 0.65, 1.0])
+    assert out.shape == (5, 2, 2)
+    np.testing.assert_allclose(out[:, 0], [[0, 0], [0.2, 0], [1, 0], [1.3, 0], [2, 0]])
+    # The second path rests before its first knot (0.2) and after its last (0.8).
+    np.testing.assert_allclose(out[:, 1], [[0, 0], [0, 0], [1, 1], [1.5, 0.5], [2, 0]])
+
+
+def test_unsorted_times_give_the_same_positions():
+    vp = two_paths()
+    ts = np.array([0.9, 0.1, 0.5, 0.3])
+    np.testing.assert_allclose(vp.evaluate(ts), vp.evaluate(np.sort(ts))[np.argsort(np.argsort(ts))])
+
+
+def test_fixed_vertex_from_one_knot():
+    vp = VertexPaths.from_lists([[0.5]], [[[3.0, 4.0]]])
+    np.testing.assert_allclose(vp.evaluate([0, 0.5, 1])[:, 0], [[3, 4]] * 3)
+
+
+def test_cubic_matches_scipy_pchip_on_one_path():
+    rng = np.random.default_rng(1)
+    t = np.sort(np.concatenate([[0, 1], rng.uniform(0, 1, 6)]))
+    p = rng.normal(size=(8, 2))
+    vp = VertexPaths(t[None], p[None])
+    ts = np.linspace(0, 1, 101)
+    ref = PchipInterpolator(t, p, axis=0)(ts)
+    np.testing.assert_allclose(vp.evaluate(ts, "cubic")[:, 0], ref, atol=1e-12)
+
+
+def test_cubic_with_two_knots_is_linear_and_padding_is_ignored():
+    vp = VertexPaths.from_lists([[0, 1], [0, 0.3, 0.6, 1.0]],
+                                [[[0, 0], [1, 2]], [[0, 0], [1, 0], [1, 1], [2, 1]]])
+    ts = np.linspace(0, 1, 11)
+    np.testing.assert_allclose(vp.evaluate(ts, "cubic")[:, 0], vp.evaluate(ts)[:, 0])
+    ref = PchipInterpolator([0, 0.3, 0.6, 1.0], [[0, 0], [1, 0], [1, 1], [2, 1]], axis=0)(ts)
+    np.testing.assert_allclose(vp.evaluate(ts, "cubic")[:, 1], ref, atol=1e-12)
+
+
+def test_many_paths_against_a_loop():
+    rng = np.random.default_rng(7)
+    times, points = [], []
+    for _ in range(50):
+        k = int(rng.integers(1, 9))
+        times.append(np.sort(rng.uniform(0, 1, k)))
+        points.append(rng.normal(size=(k, 2)))
+    vp = VertexPaths.from_lists(times, points)
+    ts = rng.uniform(-0.1, 1.1, 40)
+    out = vp.evaluate(ts)
+    for i, (t, p) in enumerate(zip(times, points)):
+        ref = np.column_stack([np.interp(ts, t, p[:, 0]), np.interp(ts, t, p[:, 1])])
+        np.testing.assert_allclose(out[:, i], ref, atol=1e-12)
+
+
+def test_bad_interpolation_name():
+    with pytest.raises(InvalidOptionError, match="interpolation"):
+        two_paths().evaluate([0.5], "quadratic")
+
+
+def test_start_end_travel():
+    vp = two_paths()
+    np.testing.assert_allclose(vp.start(), [[0, 0], [0, 0]])
+    np.testing.assert_allclose(vp.end(), [[2, 0], [2, 0]])
+    np.testing.assert_allclose(vp.travel(), [2, 2 * np.sqrt(2)])
