@@ -40,7 +40,8 @@ def main(out_dir="out"):
         crossings = int((growmorph.crossing_frames(m.frames(21)) > 0).sum())
         dec = m.meta["decomposition"]
         print(f"{path}: {m.n_vertices} vertices, {len(dec.growing)} growing and "
-              f"{len(dec.vanishing)} vanishing parts, {crossings} of 19 inner frames with crossings")
+              f"{len(dec.vanishing)} vanishing parts, "
+              f"{crossings} of 19 inner frames with crossings")
 
 
 if __name__ == "__main__":

@@ -8,7 +8,8 @@ correspondence is computed.
 import numpy as np
 
 from ..errors import InvalidOptionError
-from ..geometry import as_ring, crossing_frames, resample as resample_ring
+from ..geometry import as_ring, crossing_frames
+from ..geometry import resample as resample_ring
 from ..morph import PathMorph
 from .decompose import GROW, VANISH, Decomposition, Part, decompose, decompose_rings
 from .growing import GROWING_METHODS, GrowthPaths, grow

@@ -82,8 +82,10 @@ def _side_pairs(d1: int, d0: int):
     if d0 >= d1:
         if d1 == 0:
             return [(0, e) for e in range(1, d0 + 1)]
-        return [(1, e) for e in range(1, d0 - d1 + 2)] + [(d, d + d0 - d1) for d in range(2, d1 + 1)]
-    return [(d, 0) for d in range(1, d1 - d0 + 1)] + [(d, d - d1 + d0) for d in range(d1 - d0 + 1, d1 + 1)]
+        return ([(1, e) for e in range(1, d0 - d1 + 2)]
+                + [(d, d + d0 - d1) for d in range(2, d1 + 1)])
+    return ([(d, 0) for d in range(1, d1 - d0 + 1)]
+            + [(d, d - d1 + d0) for d in range(d1 - d0 + 1, d1 + 1)])
 
 
 def _level_plan(n1: int, n0: int):

@@ -9,8 +9,14 @@ from hypothesis import strategies as st
 from shapely.geometry import Polygon
 
 import growmorph
-from growmorph import (GrowmorphError, InvalidOptionError, InvalidShapeError, NoOverlapError,
-                       PathMorph, crossing_frames)
+from growmorph import (
+    GrowmorphError,
+    InvalidOptionError,
+    InvalidShapeError,
+    NoOverlapError,
+    PathMorph,
+    crossing_frames,
+)
 
 from ..conftest import circle, region_error, spiral_arm, square, star
 
@@ -22,7 +28,7 @@ OPTIONS += [dict(method="projection", projection_steps=2), dict(timing="arc"),
 PAIRS = {
     "squares": (square(), square(1, 1)),
     "star-circle": (star(9, 0.6, 1.4), circle(40, 1.0, 0.2, 0.1)),
-    "spiral": (circle(24, 1.05), spiral_arm()),
+    "spiral": spiral_arm(),
     "contained": (circle(30, 2.0), star(5, 0.3, 0.8, 0.2)),
     "shared-edge": (square(), [[1, 0], [3, 0], [3, 1], [1, 1]]),
 }
@@ -69,7 +75,7 @@ def test_reversed_morph_plays_backwards(method):
 
 def test_spiral_part_grows_without_crossings_by_perimeter():
     # The thesis (8.3.1): perimeter growing suits spiral parts, projection does not.
-    a, b = circle(24, 1.05), spiral_arm()
+    a, b = spiral_arm()
     per = growmorph.morph(a, b, method="perimeter")
     assert not crossing_frames(per.frames(41)).any()
     proj = growmorph.morph(a, b, method="projection")

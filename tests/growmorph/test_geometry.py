@@ -2,8 +2,7 @@ import numpy as np
 import pytest
 from shapely.geometry import Polygon
 
-from growmorph import (InvalidShapeError, UnsupportedShapeError, as_ring, proper_crossings,
-                       resample)
+from growmorph import InvalidShapeError, UnsupportedShapeError, as_ring, proper_crossings, resample
 from growmorph.geometry import crossing_frames, signed_area
 
 from ..conftest import square

@@ -24,7 +24,8 @@ def test_linear_knots_and_rests():
 def test_unsorted_times_give_the_same_positions():
     vp = two_paths()
     ts = np.array([0.9, 0.1, 0.5, 0.3])
-    np.testing.assert_allclose(vp.evaluate(ts), vp.evaluate(np.sort(ts))[np.argsort(np.argsort(ts))])
+    ranks = np.argsort(np.argsort(ts))
+    np.testing.assert_allclose(vp.evaluate(ts), vp.evaluate(np.sort(ts))[ranks])
 
 
 def test_fixed_vertex_from_one_knot():
