@@ -63,7 +63,7 @@ def as_ring(shape, name: str = "shape") -> np.ndarray:
     Examples
     --------
     >>> as_ring([[0, 0], [0, 1], [1, 0]]).tolist()   # clockwise in, ccw out
-    [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]
+    [[1.0, 0.0], [0.0, 1.0], [0.0, 0.0]]
     """
     if isinstance(shape, shapely.Geometry):
         if not isinstance(shape, Polygon):

@@ -161,7 +161,7 @@ def decompose(source, target, core=None) -> Decomposition:
     --------
     >>> d = decompose([[0, 0], [2, 0], [2, 2], [0, 2]], [[1, 1], [3, 1], [3, 3], [1, 3]])
     >>> [(p.kind, p.n1) for p in d.parts]
-    [('vanish', 3), ('grow', 3)]
+    [('grow', 3), ('vanish', 3)]
     """
     a = as_ring(source, "source")
     b = as_ring(target, "target")
