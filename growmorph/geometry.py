@@ -143,11 +143,17 @@ def resample(ring, edge_length: float) -> np.ndarray:
     return p[start] + frac[:, None] * d[start]
 
 
-def _crossing_pairs(ring, scale):
-    """Index pairs (a, b) of non-adjacent edges of ``ring`` that cross properly."""
+def _crossing_pairs(ring, scale, period=None):
+    """Index pairs (a, b) of non-adjacent edges of ``ring`` that cross properly.
+
+    With ``period`` the array holds several rings of ``period`` vertices one
+    after the other (edges wrap within each ring); they must lie apart in x.
+    """
+    n = len(ring)
+    period = n if period is None else period
     p = ring
-    q = np.roll(ring, -1, axis=0)
-    n = len(p)
+    local = np.arange(n) % period
+    q = ring[np.arange(n) - local + (local + 1) % period]
     lo = np.minimum(p, q)
     hi = np.maximum(p, q)
     order = np.argsort(lo[:, 0], kind="stable")
@@ -161,8 +167,8 @@ def _crossing_pairs(ring, scale):
     second = np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts) + first + 1
     a, b = order[first], order[second]
     keep = (lo[a, 1] <= hi[b, 1]) & (lo[b, 1] <= hi[a, 1])
-    gap = (a - b) % n
-    keep &= (gap != 1) & (gap != n - 1)
+    gap = (a - b) % period
+    keep &= (gap != 1) & (gap != period - 1)
     a, b = a[keep], b[keep]
     da = q[a] - p[a]
     db = q[b] - p[b]
@@ -207,12 +213,18 @@ def crossing_frames(frames, inner_only: bool = True) -> np.ndarray:
     """Proper crossings per frame of a ``(T, M, 2)`` stack (see :func:`proper_crossings`).
 
     With ``inner_only`` the first and last frame are reported as 0: they are
-    the input shapes, simple by construction.
+    the input shapes, simple by construction. All frames are tested in one
+    sweep, laid side by side in x so that they cannot meet.
     """
     f = np.asarray(frames, dtype=np.float64)
+    t, m = f.shape[:2]
+    out = np.zeros(t, dtype=np.int64)
+    sel = np.arange(1, t - 1) if inner_only else np.arange(t)
+    if len(sel) == 0 or m < 4:
+        return out
     scale = scale_of(f.reshape(-1, 2))
-    out = np.zeros(len(f), dtype=np.int64)
-    rng = range(1, len(f) - 1) if inner_only else range(len(f))
-    for i in rng:
-        out[i] = proper_crossings(f[i], scale)
+    shifted = f[sel].copy()
+    shifted[:, :, 0] += (3.0 * scale) * np.arange(len(sel))[:, None]
+    pairs = _crossing_pairs(shifted.reshape(-1, 2), scale, period=m)
+    out[sel] = np.bincount(pairs[:, 0] // m, minlength=len(sel)) if len(pairs) else 0
     return out

@@ -60,23 +60,42 @@ def _method_name(method, projection_steps):
     return method
 
 
-def _local_crossings(dec: Decomposition, part: Part, g: GrowthPaths, timing: str) -> int:
-    """Frames with proper crossings of the core with only this part moving."""
-    paths = merge(dec, {part.id: g}, timing)
-    frames = paths.evaluate(np.linspace(0, 1, AUTO_FRAMES))
-    return int((crossing_frames(frames) > 0).sum())
+def _score(dec: Decomposition, growth: dict, timing, schedule, interpolation):
+    """(frames with proper crossings, total travel) of the morph made of ``growth``."""
+    paths = merge(dec, growth, timing, schedule)
+    frames = paths.evaluate(np.linspace(0, 1, AUTO_FRAMES), interpolation)
+    return int((crossing_frames(frames) > 0).sum()), float(paths.travel().sum())
 
 
-def _choose(dec, part, timing):
-    """The candidate with the fewest frames with crossings, then least travel."""
-    best = None
-    for name in AUTO_CANDIDATES:
-        g = grow(name, part.c1, part.c0)
-        travel = float(np.linalg.norm(np.diff(g.points, axis=1), axis=2).sum())
-        score = (_local_crossings(dec, part, g, timing), travel)
-        if best is None or score < best[0]:
-            best = (score, name, g)
-    return best[1], best[2]
+def _auto(dec: Decomposition, auto_ids, growth: dict, chosen: dict, timing, schedule,
+          interpolation):
+    """Choose a method for each part in ``auto_ids``, in place in ``growth``/``chosen``.
+
+    First each part alone with the core (its own crossings, then its travel);
+    then, if the whole morph still has crossings (parts sweeping through one
+    another), one greedy pass over the parts, largest first, keeping any
+    change that lowers the whole morph's score.
+    """
+    options = {}
+    for pid in auto_ids:
+        part = dec.parts[pid]
+        options[pid] = {name: grow(name, part.c1, part.c0) for name in AUTO_CANDIDATES}
+        best = min(AUTO_CANDIDATES, key=lambda name: _score(
+            dec, {pid: options[pid][name]}, timing, schedule, interpolation))
+        growth[pid], chosen[pid] = options[pid][best], best
+    if len(dec.parts) < 2 or not auto_ids:
+        return
+    score = _score(dec, growth, timing, schedule, interpolation)
+    for pid in sorted(auto_ids, key=lambda i: -dec.parts[i].area):
+        if score[0] == 0:
+            break
+        for name in AUTO_CANDIDATES:
+            if name == chosen[pid]:
+                continue
+            trial = {**growth, pid: options[pid][name]}
+            s = _score(dec, trial, timing, schedule, interpolation)
+            if s < score:
+                score, growth[pid], chosen[pid] = s, options[pid][name], name
 
 
 def core_increment(source, target, method: str = "perimeter", *, core=None,
@@ -92,8 +111,11 @@ def core_increment(source, target, method: str = "perimeter", *, core=None,
         control: the overlap is the core that stays fixed.
     method : {'perimeter', 'half-line', 'projection', 'auto'}
         Growing method for every part (8.2.2-8.2.4). ``'auto'`` picks per
-        part the method whose frames (core plus that part alone, 21 frames)
-        have the fewest proper crossings, then the least vertex travel.
+        part the method whose frames (21, core plus that part alone) have
+        the fewest with proper crossings, then the least vertex travel; if
+        the whole morph still has crossings, one greedy pass over the parts
+        (largest first) keeps any change that lowers the whole morph's count
+        (then travel). It costs a few dozen evaluations of the morph.
     core : None, int or (x, y), optional
         Which piece of the intersection is the core (default: the largest).
     part_methods : dict, optional
@@ -155,14 +177,14 @@ def core_increment(source, target, method: str = "perimeter", *, core=None,
             f"part_methods: no part with id {sorted(unknown)}; "
             f"the parts are {[p.id for p in dec.parts]}"
         )
-    growth, chosen = {}, {}
+    growth, chosen, auto_ids = {}, {}, []
     for part in dec.parts:
         name = _method_name(overrides.get(part.id, method), projection_steps)
         if name == "auto":
-            name, g = _choose(dec, part, timing)
+            auto_ids.append(part.id)
         else:
-            g = grow(name, part.c1, part.c0)
-        growth[part.id], chosen[part.id] = g, name
+            growth[part.id], chosen[part.id] = grow(name, part.c1, part.c0), name
+    _auto(dec, auto_ids, growth, chosen, timing, schedule, interpolation)
     paths = merge(dec, growth, timing, schedule)
     meta = {
         "decomposition": dec,
