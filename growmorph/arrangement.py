@@ -96,7 +96,11 @@ def arrange(ring_a, ring_b) -> Arrangement:
     coords = shapely.get_coordinates(rings)
     keep = np.ones(len(coords), bool)
     keep[np.cumsum(sizes) - 1] = False  # drop each ring's closing vertex
-    points, inverse = np.unique(coords[keep], axis=0, return_inverse=True)
+    kept = coords[keep]
+    # x + iy is exact, and sorting complex numbers is much faster than unique rows
+    _, first, inverse = np.unique(kept[:, 0] + 1j * kept[:, 1], return_index=True,
+                                  return_inverse=True)
+    points = kept[first]
     inverse = inverse.ravel().astype(np.int64)
     bounds = np.concatenate([[0], np.cumsum(sizes - 1)])
     cycles = [inverse[bounds[i]:bounds[i + 1]] for i in range(len(sizes))]

@@ -27,7 +27,7 @@ def signed_area(ring) -> float:
     """Shoelace area: positive for a counter-clockwise ring."""
     p = np.asarray(ring, dtype=np.float64)
     x, y = p[:, 0], p[:, 1]
-    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+    return 0.5 * float(np.dot(x[:-1], y[1:]) - np.dot(y[:-1], x[1:]) + x[-1] * y[0] - y[-1] * x[0])
 
 
 def ring_polygon(ring) -> Polygon:
@@ -91,7 +91,10 @@ def as_ring(shape, name: str = "shape") -> np.ndarray:
     if not np.isfinite(pts).all():
         bad = int(np.flatnonzero(~np.isfinite(pts).all(axis=1))[0])
         raise InvalidShapeError(f"{name}: vertex {bad} is not finite ({pts[bad].tolist()})")
-    keep = np.any(pts != np.roll(pts, 1, axis=0), axis=1)  # drops closing and repeated vertices
+    keep = np.ones(len(pts), bool)  # drops closing and repeated vertices
+    keep[1:] = np.any(pts[1:] != pts[:-1], axis=1)
+    if len(pts) > 1:
+        keep[0] = bool(np.any(pts[0] != pts[-1]))
     if len(pts) and not keep.any():
         keep[0] = True
     pts = pts[keep]

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Tolerance", "scale_of", "tol"]
+__all__ = ["TINY", "Tolerance", "scale_of", "tol"]
 
 
 @dataclass(frozen=True)
@@ -27,9 +27,12 @@ class Tolerance:
 
 tol = Tolerance()
 
+#: The smallest positive float, a floor for sizes and squared lengths.
+TINY = float(np.finfo(np.float64).tiny)
+
 
 def scale_of(*rings) -> float:
     """Size of the rings: the diagonal of their common bounding box (>= tiny)."""
     pts = np.concatenate([np.asarray(r, dtype=np.float64).reshape(-1, 2) for r in rings])
     span = pts.max(axis=0) - pts.min(axis=0)
-    return max(float(np.hypot(*span)), np.finfo(np.float64).tiny)
+    return max(float(np.hypot(span[0], span[1])), TINY)

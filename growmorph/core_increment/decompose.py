@@ -35,7 +35,7 @@ from shapely.geometry import LinearRing, Point, Polygon
 from ..arrangement import Arrangement, arrange
 from ..errors import InvalidOptionError, NoOverlapError, UnsupportedShapeError
 from ..geometry import as_ring
-from ..tolerance import scale_of, tol
+from ..tolerance import TINY, scale_of, tol
 
 __all__ = ["GROW", "VANISH", "Decomposition", "Part", "decompose"]
 
@@ -198,9 +198,10 @@ def decompose_rings(a, b, core=None) -> Decomposition:
             label_of[f] = idx
 
     n = len(cyc)
-    nxt = np.roll(cyc, -1)
-    labels = np.array([label_of.get(arr.owner.get((int(v), int(u))), -1)
-                       for u, v in zip(cyc, nxt)])
+    ids = cyc.tolist()
+    owner = arr.owner
+    labels = np.array([label_of.get(owner.get((v, u)), -1)
+                       for u, v in zip(ids, ids[1:] + ids[:1])])
 
     if labels[0] >= 0 and (labels == labels[0]).all():  # one shape inside the other
         if len(comps) > 1:
@@ -325,16 +326,15 @@ def _boundary_cycles(arr: Arrangement, comp, exclude=frozenset()) -> list:
 def _free_chain(cycles, cyc, start, edges):
     """C1 of a part: its outline from v_I0 to v_I1 away from the core."""
     n = len(cyc)
-    v0, after0 = int(cyc[start % n]), int(cyc[(start + 1) % n])
-    v1, before1 = int(cyc[(start + edges) % n]), int(cyc[(start + edges - 1) % n])
+    v0, after0 = cyc[start % n], cyc[(start + 1) % n]
+    v1, before1 = cyc[(start + edges) % n], cyc[(start + edges - 1) % n]
     for r in cycles:
-        r = r.tolist()
         m = len(r)
-        i0 = next((i for i in range(m) if r[i] == v0 and r[i - 1] == after0), None)
-        i1 = next((i for i in range(m) if r[i] == v1 and r[(i + 1) % m] == before1), None)
-        if i0 is not None and i1 is not None:
-            length = (i1 - i0) % m
-            return np.array([r[(i0 + k) % m] for k in range(length + 1)], dtype=np.int64)
+        # where the outline leaves the contact chain at v_I0 and enters it at v_I1
+        i0 = [i for i in np.flatnonzero(r == v0).tolist() if r[i - 1] == after0]
+        i1 = [i for i in np.flatnonzero(r == v1).tolist() if r[(i + 1) % m] == before1]
+        if i0 and i1:
+            return r[(i0[0] + np.arange((i1[0] - i0[0]) % m + 1)) % m]
     raise UnsupportedShapeError("a part's outline does not contain its contact chain")
 
 
@@ -380,7 +380,7 @@ def _insert_at(ring, q):
         return np.roll(ring, -int(hit[0]), axis=0)
     nxt = np.roll(ring, -1, axis=0)
     d = nxt - ring
-    lens2 = np.maximum((d * d).sum(axis=1), np.finfo(np.float64).tiny)
+    lens2 = np.maximum((d * d).sum(axis=1), TINY)
     s = np.clip(((q - ring) * d).sum(axis=1) / lens2, 0, 1)
     dist = np.hypot(*(ring + s[:, None] * d - q).T)
     i = int(np.argmin(dist))

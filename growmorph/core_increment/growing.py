@@ -103,16 +103,15 @@ def _level_plan(n1: int, n0: int):
 
 
 def _level_points(c1, c0, d1: int, d0: int) -> np.ndarray:
-    """(2, d0 + d1 + 1, 2): per side the point at each signed level -d0..d1."""
+    """(2, d0 + d1 + 1, 2): per side the point at each signed level -d0..d1.
+
+    Level 0 is the side's intersection vertex, positive levels are on C1,
+    negative ones on C0.
+    """
     n1, n0 = len(c1) - 2, len(c0) - 2
-    lev = np.arange(-d0, d1 + 1)
-    out = np.empty((2, len(lev), 2))
-    for side in (0, 1):
-        k = lev if side == 0 else n1 + 1 - lev  # C1 index for level >= 0
-        j = -lev if side == 0 else n0 + 1 + lev  # C0 index for level <= 0
-        out[side] = np.where((lev >= 0)[:, None], c1[np.clip(k, 0, n1 + 1)],
-                             c0[np.clip(j, 0, n0 + 1)])
-    return out
+    side0 = np.concatenate([c0[d0:0:-1], c1[:d1 + 1]])
+    side1 = np.concatenate([c0[n0 + 1 - d0:n0 + 1], c1[n1 + 1 - d1:][::-1]])
+    return np.stack([side0, side1])
 
 
 def _level_walks(c1, c0, through_midpoints: bool) -> GrowthPaths:
