@@ -184,7 +184,8 @@ def decompose_rings(a, b, core=None) -> Decomposition:
         raise UnsupportedShapeError("the core has a hole; this cannot happen for simple polygons")
     cyc = arr.shells[core_face]
     pts = arr.points[cyc]
-    cyc = np.roll(cyc, -int(np.lexsort((pts[:, 1], pts[:, 0]))[0]))
+    low = int(np.lexsort((pts[:, 1], pts[:, 0]))[0])
+    cyc = np.concatenate([cyc[low:], cyc[:low]])
 
     kinds, comps = [], []
     for kind, mask in ((VANISH, arr.in_a), (GROW, arr.in_b)):
@@ -213,7 +214,7 @@ def decompose_rings(a, b, core=None) -> Decomposition:
         return Decomposition(a, b, core_ring, (part,), arr.area[both])
 
     runs = defaultdict(list)  # label -> [(start, edges)]
-    change = np.flatnonzero(labels != np.roll(labels, 1))
+    change = np.flatnonzero(labels != np.concatenate([labels[-1:], labels[:-1]]))
     for k, s in enumerate(change):
         e = change[(k + 1) % len(change)]
         if labels[s] >= 0:
