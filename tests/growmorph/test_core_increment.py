@@ -31,6 +31,14 @@ PAIRS = {
     "spiral": spiral_arm(),
     "contained": (circle(30, 2.0), star(5, 0.3, 0.8, 0.2)),
     "shared-edge": (square(), [[1, 0], [3, 0], [3, 1], [1, 1]]),
+    # Degenerate contacts, as glyphs produce them:
+    "shared-baseline": ([[0, 0], [4, 0], [4, 1], [0, 1]], [[1, 0], [3, 0], [3, 3], [1, 3]]),
+    "edge-through-corner": (square(), [[1, 1], [3, 3], [3, -1]]),
+    "apex-on-reflex-vertex": ([[0, 0], [2, 0], [2, 1], [1, 1], [1, 2], [0, 2]],
+                              [[1, 1], [3, 3], [-1, 3]]),
+    "inside-touching": (square(s=4), [[0, 0], [2, 1], [1, 2]]),
+    "one-bump": (square(s=4), [[0, 0], [4, 0], [4, 4], [2.5, 4], [2, 6], [1.5, 4], [0, 4]]),
+    "sliver": (square(), [[0, 1e-7], [2, 0], [2, 2], [0, 2]]),
 }
 
 
