@@ -15,7 +15,9 @@ vertices (thesis 8.2.1; a second chain would enclose a hole in a simple
 polygon). The rest of its outline is C1. Cases outside the thesis:
 
 - a part that touches the core in a single point has ``contact="point"``:
-  C0 is that point, both intersection vertices are it;
+  C0 is that point, both intersection vertices are it (simple polygons
+  cannot produce one exactly, since the part's shape would then touch
+  itself; rounding of nearly touching outlines can);
 - a part around the whole core (one shape inside the other) is cut open
   along the shortest segment between the two outlines, ``contact="cut"``:
   both intersection vertices are the cut's end on the core;

@@ -49,27 +49,29 @@ def test_shared_edge_stays_fixed():
     chains_consistent(dec)
 
 
-def test_part_touching_the_core_in_one_point():
-    # The target's notch meets the source's corner (2, 2) exactly: the
-    # growing part beyond the corner touches the core there only.
+def test_target_vertex_on_source_corner():
+    # The target's outline passes through the source's corner (2, 2).
     a = square()
-    b = [[1, 1], [2, 1], [2, 2], [3, 2], [3, 3], [2, 3], [2, 2], [1, 2]]
-    # b self-touches at (2, 2): shapely calls it invalid, so make a valid one
-    # that touches the core's corner from outside instead.
     b = [[1, 1], [2.5, 1], [2.5, 1.5], [2, 2], [3, 3], [1, 3]]
     dec = decompose(a, b)
     chains_consistent(dec)
     assert sum(p.area for p in dec.growing) == pytest.approx(Polygon(b).area - 1.0)
 
 
-def test_point_contact_part():
-    # Two lobes of the source meet the target's edge at the reflex vertex (1, 1)
-    a = [[0, 0], [2, 0], [2, 1], [1, 1], [1, 2], [0, 2]]      # an L
-    b = [[1, 1], [3, 3], [-1, 3]]                              # apex on the reflex vertex
-    dec = decompose(a, b, core=0)
-    chains_consistent(dec)
-    kinds = sorted((p.kind, p.contact) for p in dec.parts)
-    assert ("vanish", "chain") in kinds
+def test_edge_through_reflex_vertex_splits_the_intersection():
+    # The target's edge x + y = 2 passes through the L's reflex vertex (1, 1):
+    # the intersection is two triangles touching there. Whichever is the core,
+    # the other is in both remaining parts, and both parts meet the core
+    # along a chain (a part of a simple polygon never touches the core in a
+    # single point; only rounding could make one, see test_merge.py).
+    a = [[0, 0], [2, 0], [2, 1], [1, 1], [1, 2], [0, 2]]
+    b = [[-1, 3], [3, -1], [3, 3]]
+    for core in (0, 1):
+        dec = decompose(a, b, core=core)
+        assert len(dec.candidates) == 2
+        assert sorted((p.kind, p.contact) for p in dec.parts) == [
+            ("grow", "chain"), ("vanish", "chain")]
+        chains_consistent(dec)
 
 
 def test_containment_is_cut_open():
