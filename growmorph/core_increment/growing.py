@@ -77,29 +77,34 @@ def grow(method: str, c1, c0) -> GrowthPaths:
     raise InvalidOptionError(f"method: expected one of {GROWING_METHODS}, got {method!r}")
 
 
-def _side_pairs(d1: int, d0: int):
-    """(C1 level, C0 level) pairs of one side, from the intersection vertex inward."""
+def _side_levels(d1: int, d0: int):
+    """(C1 levels, C0 levels) of one side's moving vertices, from the intersection vertex in.
+
+    The C1 level ``d`` ends at the C0 level ``d + d0 - d1``: with more C0
+    levels the level-1 vertex (the intersection vertex when C1 has none) is
+    repeated to reach the shallow ones, with fewer the shallow C1 vertices
+    end at level 0, the intersection vertex.
+    """
     if d0 >= d1:
-        if d1 == 0:
-            return [(0, e) for e in range(1, d0 + 1)]
-        return ([(1, e) for e in range(1, d0 - d1 + 2)]
-                + [(d, d + d0 - d1) for d in range(2, d1 + 1)])
-    return ([(d, 0) for d in range(1, d1 - d0 + 1)]
-            + [(d, d - d1 + d0) for d in range(d1 - d0 + 1, d1 + 1)])
+        e = np.arange(1, d0 + 1)
+        return np.maximum(e - (d0 - d1), min(1, d1)), e
+    d = np.arange(1, d1 + 1)
+    return d, np.maximum(d - (d1 - d0), 0)
 
 
 def _level_plan(n1: int, n0: int):
     """Moving vertices of a part in C1 order as arrays (side, C1 level, C0 level)."""
     d1, d0 = (n1 + 1) // 2, (n0 + 1) // 2
-    pairs = _side_pairs(d1, d0)
-    plan = [(0, d, e) for d, e in pairs] + [(1, d, e) for d, e in reversed(pairs)]
+    d, e = _side_levels(d1, d0)
+    half = len(d)
+    side = np.repeat([0, 1], half)
+    d, e = np.concatenate([d, d[::-1]]), np.concatenate([e, e[::-1]])
     # The innermost pair is on both sides; it is one vertex with one end only
     # when both C1 and C0 have a middle vertex.
-    if pairs and n1 % 2 == 1 and n0 % 2 == 1:
-        del plan[len(pairs)]
-    if not plan:
-        return np.zeros((3, 0), np.int64), d1, d0
-    return np.array(plan, dtype=np.int64).T, d1, d0
+    if half and n1 % 2 == 1 and n0 % 2 == 1:
+        keep = np.arange(2 * half) != half
+        side, d, e = side[keep], d[keep], e[keep]
+    return np.stack([side, d, e]), d1, d0
 
 
 def _level_points(c1, c0, d1: int, d0: int) -> np.ndarray:
@@ -115,8 +120,7 @@ def _level_points(c1, c0, d1: int, d0: int) -> np.ndarray:
 
 
 def _level_walks(c1, c0, through_midpoints: bool) -> GrowthPaths:
-    plan, d1, d0 = _level_plan(len(c1) - 2, len(c0) - 2)
-    side, d, e = plan
+    (side, d, e), d1, d0 = _level_plan(len(c1) - 2, len(c0) - 2)
     if len(side) == 0:
         return GrowthPaths(np.zeros((0, 2, 2)), np.zeros(0, np.int64))
     pts = _level_points(c1, c0, d1, d0)

@@ -38,31 +38,29 @@ TIMINGS = ("steps", "arc")
 SCHEDULES = ("simultaneous", "sequential")
 
 
-def _times(g: GrowthPaths, timing: str) -> np.ndarray:
-    """(n, K) knot times in [0, 1] of growing paths, padded with the last time."""
-    k = g.points.shape[1]
-    q = np.arange(k)[None, :]
-    steps = np.minimum(q, g.counts[:, None] - 1).astype(np.float64)
-    if timing == "arc":
-        seg = np.linalg.norm(np.diff(g.points, axis=1), axis=2)  # padding adds zeros
-        cum = np.concatenate([np.zeros((len(g), 1)), np.cumsum(seg, axis=1)], axis=1)
-        longest = cum[:, -1].max() if len(g) else 0.0
-        if longest > 0:
-            return cum / longest
-    longest = steps[:, -1].max() if len(g) else 0.0
-    return steps / longest if longest > 0 else steps
-
-
 def _block(g: GrowthPaths, timing: str, vanish: bool, window):
-    """(times, points, counts) of one part's moving vertices in global time."""
-    times = _times(g, timing)
-    points = g.points
-    if vanish:  # play the growing paths backwards; padding repeats the C0 end
-        k = points.shape[1]
-        rev = np.clip(g.counts[:, None] - 1 - np.arange(k)[None, :], 0, None)
-        rows = np.arange(len(g))[:, None]
-        times = 1.0 - times[rows, rev]
-        points = points[rows, rev]
+    """(times, points, counts) of one part's moving vertices in global time.
+
+    A vanishing part plays its growing paths backwards: knot ``q`` of the
+    played path is knot ``count - 1 - q`` of the growing one, at time
+    ``1 - t``; padding repeats the last knot (the C0 end).
+    """
+    n, k = g.points.shape[:2]
+    q = np.arange(k)[None, :]
+    last = g.counts[:, None] - 1
+    idx = np.maximum(last - q, 0) if vanish else np.minimum(q, last)  # growing knot per slot
+    points = g.points[np.arange(n)[:, None], idx] if vanish else g.points
+    cum = None
+    if timing == "arc":
+        seg = np.sqrt((np.diff(g.points, axis=1) ** 2).sum(axis=2))  # padding adds zeros
+        cum = np.zeros((n, k))
+        np.cumsum(seg, axis=1, out=cum[:, 1:])
+    if cum is not None and n and cum[:, -1].max() > 0:
+        grown = np.take_along_axis(cum, idx, axis=1) / cum[:, -1].max()
+    else:  # steps, or arc timing of paths that do not move
+        steps = float(last.max()) if n else 0.0
+        grown = idx / steps if steps > 0 else idx.astype(np.float64)
+    times = 1.0 - grown if vanish else grown
     lo, hi = window
     return lo + (hi - lo) * times, points, g.counts
 
