@@ -23,12 +23,12 @@ from .paths import VertexPaths
 __version__ = "0.1.0"
 
 __all__ = [
-    "METHODS",
     "ContainmentError",
     "Decomposition",
     "GrowmorphError",
     "InvalidOptionError",
     "InvalidShapeError",
+    "METHODS",
     "Morph",
     "NoOverlapError",
     "Part",

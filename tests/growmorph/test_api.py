@@ -1,0 +1,48 @@
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import growmorph
+from growmorph import InvalidOptionError
+
+from ..conftest import square
+
+
+def test_all_is_sorted_and_importable():
+    assert list(growmorph.__all__) == sorted(growmorph.__all__)
+    for name in growmorph.__all__:
+        assert hasattr(growmorph, name), name
+
+
+def test_library_imports_without_qt():
+    code = ("import sys, growmorph; "
+            "print(any(m.startswith(('PySide6', 'PyQt')) for m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
+
+
+def test_unknown_method_lists_the_known_ones():
+    with pytest.raises(InvalidOptionError, match="perimeter"):
+        growmorph.morph(square(), square(1, 1), method="flubber")
+
+
+def test_at_scalar_and_array_and_frames_of_times():
+    m = growmorph.morph(square(), square(1, 1))
+    assert m.at(0.3).shape == (m.n_vertices, 2)
+    ts = np.array([0.1, 0.7])
+    np.testing.assert_allclose(m.at(ts), m.frames(ts))
+    assert m.frames(1).shape == (1, m.n_vertices, 2)
+    np.testing.assert_array_equal(m.topology, np.arange(m.n_vertices))
+    with pytest.raises(InvalidOptionError):
+        m.at(np.nan)
+    with pytest.raises(InvalidOptionError):
+        m.frames(0)
+
+
+def test_repr_svg_is_a_filmstrip():
+    m = growmorph.morph(square(), square(1, 1))
+    svg = m._repr_svg_()
+    assert svg.startswith("<svg") and svg.count("<path") == 5
+    assert "method='perimeter'" in repr(m)
