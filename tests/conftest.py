@@ -6,6 +6,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
+from growmorph.examples import spiral_arm  # noqa: F401  (a shape factory for the tests)
 import shapely
 from shapely.geometry import Polygon
 
@@ -43,30 +45,6 @@ def star(n=12, r_in=0.5, r_out=1.0, x=0.0, y=0.0, phase=0.0):
 def circle(n=32, r=1.0, x=0.0, y=0.0):
     a = np.linspace(0, 2 * np.pi, n, endpoint=False)
     return np.column_stack([x + r * np.cos(a), y + r * np.sin(a)])
-
-
-def spiral_arm(turns=1.0, n=60, width=0.1, disc=48):
-    """A unit disc with one curled arm (the thesis's spiral part, 8.3.1).
-
-    Returns ``(disc, body)``: the disc with the arm's two base points on its
-    outline, and the body (disc plus arm) built from the same vertices, with
-    as many vertices on each side of the arm.
-    """
-    s = np.linspace(0, 1, n)
-    ang = 2 * np.pi * turns * s**2  # leaves the disc radially, then curls
-    rad = 1.0 + 1.6 * s
-    centre = np.column_stack([rad * np.cos(ang), rad * np.sin(ang)])
-    tangent = np.gradient(centre, s, axis=0)
-    normal = np.column_stack([-tangent[:, 1], tangent[:, 0]])
-    normal /= np.linalg.norm(normal, axis=1)[:, None]
-    w = (width * (1 - 0.8 * s))[:, None]
-    right, left = centre - w * normal, centre + w * normal
-    alpha = np.arcsin(width)
-    right[0], left[0] = [np.cos(alpha), -np.sin(alpha)], [np.cos(alpha), np.sin(alpha)]
-    a = np.linspace(alpha, 2 * np.pi - alpha, disc)
-    arc = np.column_stack([np.cos(a), np.sin(a)])  # from the left base point round to the right
-    body = np.vstack([arc, right[1:], left[:0:-1]])
-    return arc, body
 
 
 @pytest.fixture

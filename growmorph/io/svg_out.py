@@ -1,32 +1,157 @@
-"""SVG output: path data and a filmstrip of frames (y flipped to SVG's y-down)."""
+"""SVG output: static pictures, the decomposition in colour, and SMIL animations.
+
+Coordinates are fitted into a ``size`` x ``size`` viewBox (y flipped to
+SVG's y-down) and written with ``precision`` decimals, so files stay small
+whatever units the shapes came in.
+"""
+
+from pathlib import Path
 
 import numpy as np
 
-__all__ = ["filmstrip_svg", "path_data"]
+__all__ = ["Fit", "animated_svg", "decomposition_svg", "filmstrip_svg", "path_data",
+           "static_svg", "write_text"]
+
+#: Colours of the decomposition: core, vanishing parts, growing parts.
+COLOURS = {"core": "#f2b134", "vanish": "#e4572e", "grow": "#4f9d69"}
+
+
+class Fit:
+    """Maps y-up shape coordinates into a y-down viewBox of ``size`` pixels with a margin."""
+
+    def __init__(self, points, size: float = 400, margin: float = 0.05):
+        pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+        lo, hi = pts.min(axis=0), pts.max(axis=0)
+        span = float((hi - lo).max()) or 1.0
+        self.size = float(size)
+        self.scale = size * (1 - 2 * margin) / span
+        # centre the drawing in the square
+        self.offset = np.array([size / 2, size / 2]) - self.scale * (lo + hi) / 2 * [1, -1]
+
+    def __call__(self, points) -> np.ndarray:
+        p = np.asarray(points, dtype=np.float64)
+        return p * [self.scale, -self.scale] + self.offset
+
+
+def _numbers(values, precision: int) -> np.ndarray:
+    """Compact decimal strings: fixed precision, trailing zeros and '-0' dropped."""
+    v = np.round(np.asarray(values, dtype=np.float64), precision) + 0.0  # -0.0 -> 0.0
+    s = np.char.mod(f"%.{precision}f", v)
+    if precision > 0:
+        s = np.char.rstrip(np.char.rstrip(s, "0"), ".")
+    return np.where(s == "-0", "0", s)
 
 
 def path_data(ring, precision: int = 2) -> str:
-    """SVG path data ``M x y L ... Z`` of a y-up ring, written y-down."""
-    p = np.asarray(ring, dtype=np.float64)
-    fmt = f"{{:.{precision}f}}"
-    coords = [f"{fmt.format(x)} {fmt.format(-y)}" for x, y in p]
-    return "M" + " L".join(coords) + " Z"
+    """Path data ``Mx yLx y x y ... Z`` of one ring given in viewBox coordinates.
+
+    Every ring with the same vertex count gets the same command structure,
+    which SMIL needs to interpolate between values.
+    """
+    s = _numbers(ring, precision)
+    pairs = np.char.add(np.char.add(s[:, 0], " "), s[:, 1])
+    return "M" + pairs[0] + "L" + " ".join(pairs[1:].tolist()) + "Z"
 
 
-def filmstrip_svg(frames, cell: int = 120, fill: str = "#3a7bd5", precision: int = 2) -> str:
-    """Frames ``(n, M, 2)`` side by side in one SVG, each scaled to a ``cell`` square."""
+def _svg(size, body, background=None) -> str:
+    bg = f'<rect width="100%" height="100%" fill="{background}"/>' if background else ""
+    return (f'<svg xmlns="http://www.w3.org/2000/svg" width="{size:g}" height="{size:g}" '
+            f'viewBox="0 0 {size:g} {size:g}">{bg}{body}</svg>\n')
+
+
+def static_svg(rings, size: float = 400, fill="#3a7bd5", stroke="#1d3d6b",
+               stroke_width: float = 1.0, opacity: float = 1.0, precision: int = 2,
+               background=None) -> str:
+    """An SVG of one or more rings (y-up), each filled (``fill`` may be a list)."""
+    rings = [np.asarray(r, dtype=np.float64) for r in rings]
+    fit = Fit(np.concatenate(rings), size)
+    fills = fill if isinstance(fill, (list, tuple)) else [fill] * len(rings)
+    body = "".join(
+        f'<path d="{path_data(fit(r), precision)}" fill="{f}" fill-opacity="{opacity:g}" '
+        f'stroke="{stroke or "none"}" stroke-width="{stroke_width:g}"/>'
+        for r, f in zip(rings, fills))
+    return _svg(size, body, background)
+
+
+def decomposition_svg(decomposition, size: float = 400, precision: int = 2,
+                      background="white") -> str:
+    """The decomposition in colour: core, vanishing and growing parts, and both outlines."""
+    d = decomposition
+    fit = Fit(np.concatenate([d.source, d.target]), size)
+    body = []
+    for part in d.parts:
+        body.append(f'<path d="{path_data(fit(part.ring), precision)}" '
+                    f'fill="{COLOURS[part.kind]}" fill-opacity="0.8" stroke="none">'
+                    f'<title>part {part.id}: {part.kind}</title></path>')
+    body.append(f'<path d="{path_data(fit(d.core), precision)}" fill="{COLOURS["core"]}" '
+                'stroke="none"><title>core</title></path>')
+    for ring, dash in ((d.source, ""), (d.target, ' stroke-dasharray="4 3"')):
+        body.append(f'<path d="{path_data(fit(ring), precision)}" fill="none" '
+                    f'stroke="#222" stroke-width="1"{dash}/>')
+    return _svg(size, "".join(body), background)
+
+
+def animated_svg(morph, frames: int = 60, duration: float = 2.0, loop: bool = True,
+                 pingpong: bool = False, size: float = 400, fill="#3a7bd5",
+                 stroke="#1d3d6b", stroke_width: float = 1.0, precision: int = 1,
+                 background=None) -> str:
+    """One ``<path>`` whose ``d`` is animated with SMIL through ``frames`` frames.
+
+    Parameters
+    ----------
+    morph : Morph
+    frames : int
+        Frames at ``linspace(0, 1, frames)`` (>= 2).
+    duration : float
+        Seconds for one pass (forward and back with ``pingpong``).
+    loop : bool
+        Repeat forever; otherwise play once and keep the last frame.
+    pingpong : bool
+        Play forward then backward.
+    size : float
+        Width and height of the picture in pixels.
+    precision : int
+        Decimals of the coordinates, in pixels.
+
+    Returns
+    -------
+    str
+        The SVG document. Every value has the same command structure (the
+        morph has a constant vertex count), so browsers interpolate them.
+    """
+    if frames < 2:
+        raise ValueError("frames: an animation needs at least 2 frames")
+    f = morph.frames(int(frames))
+    fit = Fit(f, size)
+    values = [path_data(fit(ring), precision) for ring in f]
+    times = np.linspace(0.0, 1.0, len(values))
+    if pingpong:
+        values = values + values[-2::-1]
+        times = np.concatenate([times / 2, 0.5 + times[1:] / 2])
+    key_times = ";".join(_numbers(times, 4).tolist())
+    repeat = 'repeatCount="indefinite"' if loop else 'repeatCount="1" fill="freeze"'
+    body = (f'<path d="{values[0]}" fill="{fill}" stroke="{stroke or "none"}" '
+            f'stroke-width="{stroke_width:g}" fill-rule="nonzero">'
+            f'<animate attributeName="d" dur="{duration:g}s" {repeat} calcMode="linear" '
+            f'keyTimes="{key_times}" values="{";".join(values)}"/></path>')
+    return _svg(size, body, background)
+
+
+def filmstrip_svg(frames, cell: int = 120, fill: str = "#3a7bd5", precision: int = 1) -> str:
+    """Frames ``(n, M, 2)`` side by side in one SVG, all on the same scale."""
     f = np.asarray(frames, dtype=np.float64)
-    lo = f.reshape(-1, 2).min(axis=0)
-    hi = f.reshape(-1, 2).max(axis=0)
-    # Every cell shows the same 100 x 100 window, so precision is relative.
-    unit = 90.0 / max(float((hi - lo).max()), np.finfo(np.float64).tiny)
-    cells = []
-    for i, ring in enumerate(f):
-        local = (ring - [lo[0], hi[1]]) * unit + [5.0, -5.0]  # path_data flips y
-        cells.append(
-            f'<svg x="{i * cell}" y="0" width="{cell}" height="{cell}" '
-            f'viewBox="0 0 100 100"><path d="{path_data(local, precision)}" '
-            f'fill="{fill}" fill-rule="nonzero"/></svg>'
-        )
-    return (f'<svg xmlns="http://www.w3.org/2000/svg" width="{cell * len(f)}" height="{cell}">'
-            + "".join(cells) + "</svg>")
+    fit = Fit(f, cell)
+    cells = "".join(
+        f'<path transform="translate({i * cell} 0)" d="{path_data(fit(ring), precision)}" '
+        f'fill="{fill}"/>' for i, ring in enumerate(f))
+    return (f'<svg xmlns="http://www.w3.org/2000/svg" width="{cell * len(f)}" '
+            f'height="{cell}">{cells}</svg>')
+
+
+def write_text(text: str, path) -> Path:
+    """Write a text file atomically (a temporary file, then a rename)."""
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(text, encoding="utf-8")
+    tmp.replace(path)
+    return path
