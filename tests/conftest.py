@@ -6,10 +6,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from growmorph.examples import spiral_arm  # noqa: F401  (a shape factory for the tests)
 import shapely
 from shapely.geometry import Polygon
+
+from growmorph.examples import spiral_arm  # noqa: F401  (a shape factory for the tests)
 
 REPO = Path(__file__).resolve().parents[1]
 DEV_PAIRS = Path(os.environ.get("GROWMORPH_DEV_PAIRS",
