@@ -107,8 +107,9 @@ def cmd_demo(args):
         source, target = example_pair(name)
         _, options, about = EXAMPLES[name]
         m = morph(source, target, **options)
-        write_text(static_svg([source]), out / f"{name}-source.svg")
-        write_text(static_svg([target]), out / f"{name}-target.svg")
+        # raw coordinates, so that the two files keep their mutual position
+        write_text(static_svg([source], fit=False), out / f"{name}-source.svg")
+        write_text(static_svg([target], fit=False), out / f"{name}-target.svg")
         args.output = out / f"{name}.svg"
         args.gif = out / f"{name}.gif"
         args.png = out / f"{name}.png"

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from .._progress import Progress
-from .svg_out import Fit
+from .svg_out import fit_morph
 
 __all__ = ["filmstrip_png", "render_frames", "write_gif"]
 
@@ -36,7 +36,7 @@ def render_frames(morph, frames=60, size: int = 400, fill="#3a7bd5", stroke="#1d
 
     f = morph.frames(frames)
     k = supersample if antialias else 1
-    fit = Fit(f, size * k)
+    fit = fit_morph(morph, size * k)
     fill_rgb, bg = _rgb(fill), _rgb(background)
     line = _rgb(stroke) if stroke else None
     images = []

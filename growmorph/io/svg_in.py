@@ -178,7 +178,7 @@ def _matrix(transform, name):
     if not transform:
         return np.eye(3)
     try:
-        mat = np.asarray(parse_transform(transform), dtype=np.float64)
+        mat = np.asarray(parse_transform(transform, strict=True), dtype=np.float64)
     except Exception as err:  # svgpathtools raises several types on bad input
         raise SvgError(f"{name}: bad transform {transform!r} ({err})") from None
     if not np.isfinite(mat).all():

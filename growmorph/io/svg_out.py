@@ -9,8 +9,8 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["Fit", "animated_svg", "decomposition_svg", "filmstrip_svg", "path_data",
-           "static_svg", "write_text"]
+__all__ = ["Fit", "animated_svg", "decomposition_svg", "filmstrip_svg", "fit_morph",
+           "path_data", "static_svg", "write_text"]
 
 #: Colours of the decomposition: core, vanishing parts, growing parts.
 COLOURS = {"core": "#f2b134", "vanish": "#e4572e", "grow": "#4f9d69"}
@@ -31,6 +31,15 @@ class Fit:
     def __call__(self, points) -> np.ndarray:
         p = np.asarray(points, dtype=np.float64)
         return p * [self.scale, -self.scale] + self.offset
+
+
+def fit_morph(morph, size: float = 400, margin: float = 0.05) -> Fit:
+    """One :class:`Fit` for every frame of a morph: the extent of 65 frames.
+
+    SVG, GIF and PNG output all use it, so a frame is drawn in the same place
+    at the same scale by each of them.
+    """
+    return Fit(morph.frames(65), size, margin)
 
 
 def _numbers(values, precision: int) -> np.ndarray:
@@ -60,17 +69,44 @@ def _svg(size, body, background=None) -> str:
 
 
 def static_svg(rings, size: float = 400, fill="#3a7bd5", stroke="#1d3d6b",
-               stroke_width: float = 1.0, opacity: float = 1.0, precision: int = 2,
-               background=None) -> str:
-    """An SVG of one or more rings (y-up), each filled (``fill`` may be a list)."""
+               stroke_width: float = 1.0, opacity: float = 1.0, precision: int | None = None,
+               background=None, fit: bool = True) -> str:
+    """An SVG of one or more rings (y-up), each filled (``fill`` may be a list).
+
+    With ``fit`` the drawing is scaled into a ``size`` pixel square
+    (``precision`` 2 decimals by default); without, coordinates are kept as
+    they are (y negated; ``precision`` 6 by default), so shapes written one
+    per file keep their mutual position when read back.
+    """
     rings = [np.asarray(r, dtype=np.float64) for r in rings]
-    fit = Fit(np.concatenate(rings), size)
+    pts = np.concatenate(rings)
+    if fit:
+        mapping = Fit(pts, size)
+        precision = 2 if precision is None else precision
+        width = height = f"{size:g}"
+        view = f"0 0 {size:g} {size:g}"
+    else:
+        precision = 6 if precision is None else precision
+        lo, hi = pts.min(axis=0), pts.max(axis=0)
+        pad = 0.05 * float((hi - lo).max() or 1.0)
+        w, h = hi - lo + 2 * pad
+
+        def mapping(r):
+            return r * [1.0, -1.0]
+
+        scale = size / max(w, h)
+        width, height = f"{w * scale:.6g}", f"{h * scale:.6g}"
+        view = f"{lo[0] - pad:.9g} {-hi[1] - pad:.9g} {w:.9g} {h:.9g}"
+        stroke_width = stroke_width / scale
     fills = fill if isinstance(fill, (list, tuple)) else [fill] * len(rings)
     body = "".join(
-        f'<path d="{path_data(fit(r), precision)}" fill="{f}" fill-opacity="{opacity:g}" '
-        f'stroke="{stroke or "none"}" stroke-width="{stroke_width:g}"/>'
+        f'<path d="{path_data(mapping(r), precision)}" fill="{f}" fill-opacity="{opacity:g}" '
+        f'stroke="{stroke or "none"}" stroke-width="{stroke_width:.6g}"/>'
         for r, f in zip(rings, fills))
-    return _svg(size, body, background)
+    bg = (f'<rect x="-1e9" y="-1e9" width="2e9" height="2e9" fill="{background}"/>'
+          if background else "")
+    return (f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" '
+            f'viewBox="{view}">{bg}{body}</svg>\n')
 
 
 def decomposition_svg(decomposition, size: float = 400, precision: int = 2,
@@ -122,7 +158,7 @@ def animated_svg(morph, frames: int = 60, duration: float = 2.0, loop: bool = Tr
     if frames < 2:
         raise ValueError("frames: an animation needs at least 2 frames")
     f = morph.frames(int(frames))
-    fit = Fit(f, size)
+    fit = fit_morph(morph, size)
     values = [path_data(fit(ring), precision) for ring in f]
     times = np.linspace(0.0, 1.0, len(values))
     if pingpong:

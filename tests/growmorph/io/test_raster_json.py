@@ -1,0 +1,64 @@
+import json
+
+import numpy as np
+import pytest
+from PIL import Image
+
+import growmorph
+from growmorph import GrowmorphError
+from growmorph.io import morph_json
+from growmorph.io.raster import filmstrip_png, render_frames, write_gif
+
+from ...conftest import circle, square, star
+
+
+def a_morph(**opts):
+    return growmorph.morph(circle(30), star(6, 0.6, 1.6, 0.2), **opts)
+
+
+def test_gif_frames_size_loop_and_pixels(tmp_path):
+    m = a_morph()
+    path = write_gif(m, tmp_path / "m.gif", frames=12, size=120, fill="#ff0000",
+                     background="#ffffff", progress=False)
+    im = Image.open(path)
+    assert im.n_frames == 12 and im.size == (120, 120) and im.info.get("loop") == 0
+    for k in (0, 6, 11):
+        im.seek(k)
+        rgb = im.convert("RGB")
+        assert rgb.getpixel((60, 60))[0] > 200 and rgb.getpixel((60, 60))[1] < 60  # the core
+        assert rgb.getpixel((1, 1)) == (255, 255, 255)  # background
+
+
+def test_rendered_frames_grow_the_star():
+    m = a_morph()
+    first, last = render_frames(m, 2, size=100, stroke=None, progress=False)
+    filled = [np.sum(np.asarray(im)[:, :, 0] < 128) for im in (first, last)]
+    assert filled[0] != filled[1]
+
+
+def test_filmstrip_png(tmp_path):
+    path = filmstrip_png(a_morph(), tmp_path / "f.png", n=4)
+    im = Image.open(path)
+    assert im.size[0] > 3 * im.size[1]
+
+
+@pytest.mark.parametrize("opts", [{}, {"interpolation": "cubic"}, {"method": "projection"}])
+def test_json_round_trip_gives_the_same_frames(tmp_path, opts):
+    m = a_morph(**opts)
+    back = morph_json.load(morph_json.save(m, tmp_path / "m.json"))
+    np.testing.assert_array_equal(back.frames(37), m.frames(37))
+    assert back.method == m.method and back.interpolation == m.interpolation
+    data = json.loads((tmp_path / "m.json").read_text())
+    assert data["format"] == "growmorph-morph" and data["version"] == 1
+    assert len(data["paths"]) == m.n_vertices
+
+
+def test_json_errors(tmp_path):
+    bad = tmp_path / "bad.json"
+    bad.write_text("{not json")
+    with pytest.raises(GrowmorphError, match="cannot read"):
+        morph_json.load(bad)
+    data = morph_json.to_dict(growmorph.morph(square(), square(1, 1)))
+    data["version"] = 99
+    with pytest.raises(GrowmorphError, match="version 99"):
+        morph_json.from_dict(data)

@@ -1,0 +1,66 @@
+import re
+import xml.etree.ElementTree as ET
+
+import numpy as np
+
+import growmorph
+from growmorph.io.svg_out import animated_svg, decomposition_svg, fit_morph, static_svg
+
+from ...conftest import circle, star
+
+NS = {"s": "http://www.w3.org/2000/svg"}
+
+
+def a_morph():
+    return growmorph.morph(circle(30), star(6, 0.6, 1.6, 0.2))
+
+
+def test_animated_svg_values_share_one_command_structure():
+    m = a_morph()
+    root = ET.fromstring(animated_svg(m, frames=24, duration=3, precision=1))
+    anim = root.find(".//s:animate", NS)
+    values = anim.get("values").split(";")
+    assert len(values) == 24
+    assert len(anim.get("keyTimes").split(";")) == 24
+    assert anim.get("dur") == "3s" and anim.get("repeatCount") == "indefinite"
+    shapes = {re.sub(r"-?\d+(\.\d+)?", "#", v) for v in values}
+    assert len(shapes) == 1  # same commands, only the numbers change
+    numbers = re.findall(r"-?\d+(?:\.(\d+))?", values[5])
+    assert len(numbers) == 2 * m.n_vertices
+    assert max(len(frac) for frac in numbers) <= 1  # precision 1
+
+
+def test_animated_svg_frames_match_the_morph():
+    m = a_morph()
+    text = animated_svg(m, frames=5, precision=3, size=300)
+    values = ET.fromstring(text).find(".//s:animate", NS).get("values").split(";")
+    fit = fit_morph(m, 300)
+    for k, t in enumerate(np.linspace(0, 1, 5)):
+        xy = np.array(re.findall(r"-?\d+(?:\.\d+)?", values[k]), float).reshape(-1, 2)
+        np.testing.assert_allclose(xy, fit(m.at(t)), atol=6e-4)
+
+
+def test_pingpong_and_play_once():
+    m = a_morph()
+    anim = ET.fromstring(animated_svg(m, frames=10, pingpong=True, loop=False)).find(
+        ".//s:animate", NS)
+    values = anim.get("values").split(";")
+    assert len(values) == 19 and values[0] == values[-1] and values[1] == values[-2]
+    assert anim.get("fill") == "freeze" and anim.get("repeatCount") == "1"
+
+
+def test_decomposition_svg_colours_each_part():
+    m = a_morph()
+    dec = m.meta["decomposition"]
+    root = ET.fromstring(decomposition_svg(dec))
+    titles = [t.text for t in root.iter("{http://www.w3.org/2000/svg}title")]
+    assert titles.count("core") == 1
+    assert len([t for t in titles if t.startswith("part")]) == len(dec.parts)
+
+
+def test_static_svg_fit_scales_into_the_square():
+    root = ET.fromstring(static_svg([circle(20, 1000.0)], size=200))
+    assert root.get("viewBox") == "0 0 200 200"
+    d = root.find("s:path", NS).get("d")
+    coords = np.array(re.findall(r"-?\d+(?:\.\d+)?", d), float)
+    assert coords.min() >= 0 and coords.max() <= 200
