@@ -75,7 +75,7 @@ EXAMPLES = {
     "tentacles": (lambda: (seed(), tentacles()),
                   {"method": "half-line", "schedule": "sequential"},
                   "a seed grows five curling tentacles"),
-    "horns": (lambda: (seed(), horns()), {"method": "perimeter"}, "a head grows two horns"),
+    "horns": (lambda: (seed(), horns()), {"method": "projection"}, "a head grows two horns"),
     "spiral": (spiral_arm, {"method": "perimeter"}, "a disc grows a spiral arm"),
 }
 

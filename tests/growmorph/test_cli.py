@@ -10,6 +10,7 @@ import pytest
 from growmorph.cli import main
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+SVG = '<svg xmlns="http://www.w3.org/2000/svg">{}</svg>'
 
 
 def run(*args):
@@ -75,8 +76,8 @@ def test_errors_are_one_line_without_traceback(tmp_path, args, message):
 def test_no_overlap_advice_and_debug_traceback(tmp_path):
     a = tmp_path / "a.svg"
     b = tmp_path / "b.svg"
-    a.write_text('<svg xmlns="http://www.w3.org/2000/svg"><rect width="1" height="1"/></svg>')
-    b.write_text('<svg xmlns="http://www.w3.org/2000/svg"><rect x="5" width="1" height="1"/></svg>')
+    a.write_text(SVG.format('<rect width="1" height="1"/>'))
+    b.write_text(SVG.format('<rect x="5" width="1" height="1"/>'))
     res = run("morph", a, b, "-o", tmp_path / "x.svg")
     assert res.returncode == 1 and "move the shapes" in res.stderr
     res = run("--debug", "morph", a, b, "-o", tmp_path / "x.svg")
@@ -86,7 +87,7 @@ def test_no_overlap_advice_and_debug_traceback(tmp_path):
 def test_align_centre_makes_disjoint_files_overlap(tmp_path):
     a = tmp_path / "a.svg"
     b = tmp_path / "b.svg"
-    a.write_text('<svg xmlns="http://www.w3.org/2000/svg"><rect width="4" height="1"/></svg>')
-    b.write_text('<svg xmlns="http://www.w3.org/2000/svg"><rect x="50" width="1" height="4"/></svg>')
+    a.write_text(SVG.format('<rect width="4" height="1"/>'))
+    b.write_text(SVG.format('<rect x="50" width="1" height="4"/>'))
     res = run("morph", a, b, "--align", "centre", "-o", tmp_path / "x.svg")
     assert res.returncode == 0, res.stderr

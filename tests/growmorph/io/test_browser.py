@@ -46,7 +46,7 @@ def screenshot(svg_text, t, tmp_path):
 
 def mask(rgb):
     """Pixels of the fill colour (blue): the shape."""
-    r, g, b = rgb[..., 0].astype(int), rgb[..., 1].astype(int), rgb[..., 2].astype(int)
+    r, b = rgb[..., 0].astype(int), rgb[..., 2].astype(int)
     return (b > 150) & (r < 150)
 
 
