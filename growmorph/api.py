@@ -1,5 +1,6 @@
 """``growmorph.morph``: one entry point for every morphing method."""
 
+from .baselines import edge_angle, linear, merging, sederberg
 from .core_increment import core_increment
 from .errors import InvalidOptionError
 from .morph import Morph
@@ -12,6 +13,10 @@ METHODS = {
     "half-line": core_increment,
     "projection": core_increment,
     "auto": core_increment,
+    "linear": linear,
+    "merging": merging,
+    "sederberg": sederberg,
+    "edge-angle": edge_angle,
 }
 
 
@@ -23,9 +28,13 @@ def morph(source, target, method: str = "perimeter", **options) -> Morph:
     source, target : (N, 2) array-like or shapely.geometry.Polygon
     method : str
         One of :data:`METHODS`: the core-increment growing methods
-        ``'perimeter'``, ``'half-line'``, ``'projection'`` and ``'auto'``.
+        ``'perimeter'``, ``'half-line'``, ``'projection'`` and ``'auto'``
+        (:func:`growmorph.core_increment`), or the baselines ``'linear'``,
+        ``'merging'``, ``'sederberg'`` and ``'edge-angle'``
+        (:mod:`growmorph.baselines`).
     **options
-        Passed to the method (see :func:`growmorph.core_increment`).
+        Passed to the method; an option the method does not take is an
+        :class:`InvalidOptionError`.
 
     Returns
     -------
@@ -46,4 +55,9 @@ def morph(source, target, method: str = "perimeter", **options) -> Morph:
         raise InvalidOptionError(
             f"method: expected one of {sorted(METHODS)}, got {method!r}"
         ) from None
-    return fn(source, target, method=method, **options)
+    try:
+        return fn(source, target, method=method, **options)
+    except TypeError as err:
+        if "unexpected keyword argument" not in str(err):
+            raise
+        raise InvalidOptionError(f"method {method!r}: {err}") from None

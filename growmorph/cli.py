@@ -17,6 +17,7 @@ import numpy as np
 
 from . import __version__
 from .api import METHODS, morph
+from .core_increment import core_increment
 from .errors import GrowmorphError
 from .io.svg_in import list_shapes, read_shape
 
@@ -77,6 +78,8 @@ def _write_outputs(m, args, out_svg=None):
 
 
 def _morph_options(args) -> dict:
+    if METHODS[args.method] is not core_increment:  # the baselines take no growth options
+        return {"method": args.method}
     opts = {"method": args.method, "schedule": args.schedule, "timing": args.timing,
             "interpolation": args.interpolation, "projection_steps": args.projection_steps}
     if args.resample is not None:
@@ -165,8 +168,9 @@ def _parser():
     p.add_argument("--png", help="PNG filmstrip to write")
     p.add_argument("--json", help="JSON description of the morph to write")
     p.add_argument("--decomposition", help="SVG of the core and parts to write")
-    p.add_argument("--method", default="perimeter",
-                   choices=sorted(METHODS), help="growing method (default perimeter)")
+    p.add_argument("--method", default="perimeter", choices=sorted(METHODS),
+                   help="growing method or baseline (default perimeter); the growth "
+                        "options below apply to perimeter, half-line, projection and auto")
     p.add_argument("--projection-steps", type=int, default=1, choices=(1, 2))
     p.add_argument("--schedule", default="simultaneous", choices=("simultaneous", "sequential"))
     p.add_argument("--timing", default="steps", choices=("steps", "arc"))

@@ -231,3 +231,36 @@ def crossing_frames(frames, inner_only: bool = True) -> np.ndarray:
     pairs = _crossing_pairs(shifted.reshape(-1, 2), scale, period=m)
     out[sel] = np.bincount(pairs[:, 0] // m, minlength=len(sel)) if len(pairs) else 0
     return out
+
+
+def subdivide_to(ring, n: int) -> np.ndarray:
+    """Insert vertices into the longest edges until the ring has ``n`` vertices.
+
+    Every original vertex is kept (so the outline is unchanged); the new ones
+    split edges evenly, longest edges first, as flubber does to match counts.
+    """
+    p = np.asarray(ring, dtype=np.float64)
+    extra = int(n) - len(p)
+    if extra <= 0:
+        return p.copy()
+    d = np.roll(p, -1, axis=0) - p
+    lengths = np.hypot(d[:, 0], d[:, 1])
+    pieces = np.ones(len(p), np.int64)
+    # Give each new vertex to the edge whose pieces are currently longest:
+    # the k-th split of edge e has piece length L_e / (k + 1).
+    k = np.arange(1, extra + 1)
+    cand = (lengths[:, None] / (k[None, :] + 1)).ravel()
+    owner = np.repeat(np.arange(len(p)), extra)
+    best = np.argpartition(-cand, extra - 1)[:extra]
+    np.add.at(pieces, owner[best], 1)
+    start = np.repeat(np.arange(len(p)), pieces)
+    frac = np.arange(pieces.sum()) - np.repeat(np.cumsum(pieces) - pieces, pieces)
+    return p[start] + (frac / np.repeat(pieces, pieces))[:, None] * d[start]
+
+
+def arc_parameters(ring) -> np.ndarray:
+    """(N,) normalised arc length of each vertex along the closed ring, from 0."""
+    p = np.asarray(ring, dtype=np.float64)
+    seg = np.hypot(*(np.roll(p, -1, axis=0) - p).T)
+    cum = np.concatenate([[0.0], np.cumsum(seg)[:-1]])
+    return cum / seg.sum()

@@ -91,3 +91,10 @@ def test_align_centre_makes_disjoint_files_overlap(tmp_path):
     b.write_text(SVG.format('<rect x="50" width="1" height="4"/>'))
     res = run("morph", a, b, "--align", "centre", "-o", tmp_path / "x.svg")
     assert res.returncode == 0, res.stderr
+
+
+@pytest.mark.parametrize("method", ["linear", "edge-angle"])
+def test_morph_with_a_baseline(tmp_path, method):
+    res = run("morph", EXAMPLES / "horns-source.svg", EXAMPLES / "horns-target.svg",
+              "-o", tmp_path / "m.svg", "--method", method, "--frames", "5")
+    assert res.returncode == 0, res.stderr

@@ -1,0 +1,14 @@
+"""Classical correspondence-based baselines (thesis 3.6, 8.3), behind the same Morph API.
+
+- :func:`linear`: equal vertex counts, best cyclic shift, straight paths (flubber, KUTE.js);
+- :func:`merging`: 2D merging of unit-circle parametrisations (Gomes et al.);
+- :func:`sederberg`: physically based correspondence (Sederberg & Greenwood 1992);
+- :func:`edge_angle`: intrinsic interpolation of edge lengths and angles (Sederberg et al. 1993).
+"""
+
+from .edge_angle import EdgeAngleMorph, edge_angle
+from .linear import linear
+from .merging import merging
+from .sederberg import sederberg
+
+__all__ = ["EdgeAngleMorph", "edge_angle", "linear", "merging", "sederberg"]

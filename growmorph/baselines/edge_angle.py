@@ -1,0 +1,138 @@
+"""Intrinsic shape blending (Sederberg, Gao, Wang, Mu 1993): edge lengths and angles."""
+
+import numpy as np
+
+from ..errors import InvalidOptionError
+from ..geometry import as_ring
+from ..morph import Morph
+from ..tolerance import tol
+from .merging import merging
+from .sederberg import correspondence
+
+__all__ = ["CORRESPONDENCES", "EdgeAngleMorph", "edge_angle"]
+
+CORRESPONDENCES = ("sederberg", "merging")
+
+
+def _edges(p):
+    """Lengths and unwrapped directions of a ring's edges.
+
+    A zero-length edge (a repeated vertex of the correspondence) has no
+    direction of its own and takes the previous edge's, so it adds no turn.
+    """
+    d = np.roll(p, -1, axis=0) - p
+    length = np.hypot(d[:, 0], d[:, 1])
+    ang = np.arctan2(d[:, 1], d[:, 0])
+    real = length > tol.length * max(float(length.max()), 1e-300)
+    if not real.any():
+        return length, np.zeros_like(ang)
+    idx = np.maximum.accumulate(np.where(real, np.arange(len(p)), -1))
+    idx[idx < 0] = np.flatnonzero(real)[-1]  # before the first real edge: the last one
+    return length, np.unwrap(ang[idx])
+
+
+class EdgeAngleMorph(Morph):
+    """Blends the intrinsic description (edge lengths, turning angles) of two rings.
+
+    At time t the edge lengths and the turning angles are interpolated
+    linearly, the first edge's direction turns the short way from its start
+    to its end direction, and the other directions follow from the turning
+    angles. The lengths are then changed as little as possible, in the
+    weighted least-squares sense of the paper's Lagrange solution, so that
+    the polygon closes: with weights ``w_i = max(|L0_i - L1_i|, eps)``, edges
+    whose length changes most absorb most, and an edge of constant length
+    hardly moves. The polygon is placed so that its vertex centroid follows
+    the straight path between the two centroids.
+
+    Parameters
+    ----------
+    source, target : (N, 2) float64
+        The normalised input rings.
+    start, end : (M, 2) float64
+        Corresponding rings (same M; vertices may repeat).
+    """
+
+    def __init__(self, source, target, start, end, method="edge-angle", meta=None):
+        super().__init__(source, target, method, meta)
+        self.start = np.asarray(start, dtype=np.float64)
+        self.end = np.asarray(end, dtype=np.float64)
+        self.l0, a0 = _edges(self.start)
+        self.l1, a1 = _edges(self.end)
+        # turning angles at vertices 1..M-1 (between edge i-1 and edge i)
+        self.turn0 = np.diff(a0)
+        self.turn1 = np.diff(a1)
+        self.first0 = a0[0]
+        self.first_turn = (a1[0] - a0[0] + np.pi) % (2 * np.pi) - np.pi
+        mean = max(float(np.mean(self.l0 + self.l1)) / 2, 1e-300)
+        self.weights = np.maximum(np.abs(self.l0 - self.l1), 1e-3 * mean)
+        self.centre0 = self.start.mean(axis=0)
+        self.centre1 = self.end.mean(axis=0)
+
+    @property
+    def n_vertices(self) -> int:
+        return len(self.start)
+
+    def lengths_and_directions(self, ts):
+        """Closed edge lengths ``(T, M)`` and directions ``(T, M)`` at times ``ts``."""
+        t = np.asarray(ts, dtype=np.float64)[:, None]
+        length = (1 - t) * self.l0 + t * self.l1
+        turn = (1 - t) * self.turn0 + t * self.turn1
+        first = self.first0 + t[:, 0] * self.first_turn
+        ang = np.concatenate([first[:, None], first[:, None] + np.cumsum(turn, axis=1)], axis=1)
+        c, s = np.cos(ang), np.sin(ang)
+        w = self.weights
+        # minimise sum (S - L)^2 / w  subject to  sum S c = 0, sum S s = 0
+        m11 = (w * c * c).sum(axis=1)
+        m12 = (w * c * s).sum(axis=1)
+        m22 = (w * s * s).sum(axis=1)
+        r1 = -(length * c).sum(axis=1)
+        r2 = -(length * s).sum(axis=1)
+        det = m11 * m22 - m12 * m12
+        det = np.where(np.abs(det) > 0, det, 1.0)
+        lam1 = (r1 * m22 - r2 * m12) / det
+        lam2 = (m11 * r2 - m12 * r1) / det
+        closed = length + w * (lam1[:, None] * c + lam2[:, None] * s)
+        return closed, ang
+
+    def _evaluate(self, ts):
+        closed, ang = self.lengths_and_directions(ts)
+        steps = np.stack([closed * np.cos(ang), closed * np.sin(ang)], axis=2)
+        pts = np.concatenate([np.zeros((len(ts), 1, 2)), np.cumsum(steps[:, :-1], axis=1)],
+                             axis=1)
+        t = np.asarray(ts, dtype=np.float64)[:, None]
+        centre = (1 - t) * self.centre0 + t * self.centre1
+        out = pts - pts.mean(axis=1, keepdims=True) + centre[:, None, :]
+        # The end frames are the inputs themselves (the blend closes them only up to rounding).
+        out[ts == 0.0] = self.start
+        out[ts == 1.0] = self.end
+        return out
+
+
+def edge_angle(source, target, method: str = "edge-angle", correspondence_method="sederberg",
+               **options):
+    """Sederberg et al.'s intrinsic blend, on a correspondence from another method.
+
+    Parameters
+    ----------
+    correspondence_method : {'sederberg', 'merging'}
+        Which method pairs the vertices; ``options`` go to it (``ks``, ``kb``
+        ... for sederberg, ``parametrisation`` for merging).
+
+    Returns
+    -------
+    EdgeAngleMorph
+    """
+    if correspondence_method not in CORRESPONDENCES:
+        raise InvalidOptionError(f"correspondence_method: expected one of {CORRESPONDENCES}, "
+                                 f"got {correspondence_method!r}")
+    a = as_ring(source, "source")
+    b = as_ring(target, "target")
+    if correspondence_method == "sederberg":
+        i, j, work = correspondence(a, b, **options)
+        start, end = a[i], b[j]
+        meta = {"correspondence": "sederberg", "work": work}
+    else:
+        base = merging(a, b, **options)
+        start, end = base.paths.start(), base.paths.end()
+        meta = {"correspondence": "merging", **base.meta}
+    return EdgeAngleMorph(a, b, start, end, method, meta)

@@ -1,0 +1,120 @@
+"""2D merging (thesis 3.6, after Gomes et al. 1999)."""
+
+import numpy as np
+import shapely
+from shapely.geometry import Polygon, box
+
+from ..errors import InvalidOptionError, UnsupportedShapeError
+from ..geometry import arc_parameters, as_ring
+from ._common import straight_morph
+
+__all__ = ["PARAMETRISATIONS", "merging", "star_point"]
+
+PARAMETRISATIONS = ("arc", "angle")
+
+
+def star_point(ring):
+    """A point from which the whole ring is visible (the kernel's centroid), or None."""
+    p = np.asarray(ring, dtype=np.float64)
+    lo, hi = p.min(axis=0), p.max(axis=0)
+    big = float((hi - lo).max()) * 4 + 1.0
+    kernel = box(*(lo - 1), *(hi + 1))
+    d = np.roll(p, -1, axis=0) - p
+    for a, e in zip(p, d):
+        n = np.array([-e[1], e[0]]) / (np.hypot(*e) or 1.0)  # inward normal (ccw ring)
+        t = e / (np.hypot(*e) or 1.0)
+        half = Polygon([a - big * t, a + big * t, a + big * t + big * n, a - big * t + big * n])
+        kernel = kernel.intersection(half)
+        if kernel.is_empty or kernel.area <= 1e-12 * big * big:
+            return None
+    return np.asarray(shapely.centroid(kernel).coords[0])
+
+
+def _parameters(ring, parametrisation, name):
+    if parametrisation == "arc":
+        return arc_parameters(ring)
+    c = star_point(ring)
+    if c is None:
+        raise UnsupportedShapeError(
+            f"{name} is not star-shaped, so it cannot be parametrised by angle; "
+            "use parametrisation='arc'")
+    ang = np.arctan2(ring[:, 1] - c[1], ring[:, 0] - c[0]) / (2 * np.pi) % 1.0
+    return ang
+
+
+def _at(ring, params, u):
+    """Points of the closed ring at parameters ``u`` (piecewise linear, period 1)."""
+    order = np.argsort(params, kind="stable")
+    x = np.interp(u, params[order], ring[order, 0], period=1.0)
+    y = np.interp(u, params[order], ring[order, 1], period=1.0)
+    return np.column_stack([x, y])
+
+
+def _snap(u, ref, eps: float = 1e-9):
+    """``u`` with values within ``eps`` of one in ``ref`` (circularly) replaced by it.
+
+    Two vertices at nearly the same parameter would otherwise give the merged
+    rings a sliver edge whose direction is rounding noise.
+    """
+    r = np.sort(ref)
+    k = np.searchsorted(r, u) % len(r)
+    out = u.copy()
+    for cand in (r[k], r[k - 1]):
+        d = np.abs((u - cand + 0.5) % 1.0 - 0.5)
+        out = np.where(d < eps, cand, out)
+    return out
+
+
+def _best_offset(a, ua, b, ub, samples: int = 128):
+    """The parameter offset of ``b`` (one of its vertices) that best matches ``a``."""
+    u = np.arange(samples) / samples
+    pa = _at(a, ua, u) - a.mean(axis=0) + b.mean(axis=0)  # compare shapes, not positions
+    shifted = (u[None, :] + ub[:, None]) % 1.0  # candidate: b's vertex k at a's u = 0
+    order = np.argsort(ub, kind="stable")
+    bx = np.interp(shifted, ub[order], b[order, 0], period=1.0)
+    by = np.interp(shifted, ub[order], b[order, 1], period=1.0)
+    cost = ((bx - pa[:, 0]) ** 2 + (by - pa[:, 1]) ** 2).sum(axis=1)
+    return float(ub[int(np.argmin(cost))])
+
+
+def merging(source, target, method: str = "merging", parametrisation: str = "arc",
+            align: bool = True):
+    """2D merging: both outlines on the unit circle, each gets the other's vertices.
+
+    Both rings are parametrised over the unit circle, by normalised arc
+    length from their start points (``'arc'``), or by the angle around a
+    star point (``'angle'``, for star-shaped rings: the centroid of the
+    kernel). The two parameter sets are merged, every ring is evaluated at
+    all merged parameters (so each keeps its own vertices and gains the
+    other's), and corresponding vertices move on straight lines.
+
+    Parameters
+    ----------
+    parametrisation : {'arc', 'angle'}
+    align : bool
+        With ``'arc'``: start the target at its vertex that makes the two
+        parametrised outlines closest (least squares over 128 samples, with
+        the source moved onto the target's vertex centroid);
+        otherwise both start at their first vertex (lowest x). With
+        ``'angle'`` the start is angle 0 for both.
+
+    Raises
+    ------
+    UnsupportedShapeError
+        ``'angle'`` with a ring that is not star-shaped.
+    """
+    if parametrisation not in PARAMETRISATIONS:
+        raise InvalidOptionError(
+            f"parametrisation: expected one of {PARAMETRISATIONS}, got {parametrisation!r}")
+    a = as_ring(source, "source")
+    b = as_ring(target, "target")
+    ua = _parameters(a, parametrisation, "source")
+    ub = _parameters(b, parametrisation, "target")
+    offset = 0.0
+    if parametrisation == "arc" and align:
+        offset = _best_offset(a, ua, b, ub)
+    ub = (ub - offset) % 1.0
+    u = np.unique(np.concatenate([ua, _snap(ub, ua)]))
+    p, q = _at(a, ua, u), _at(b, ub, u)
+    meta = {"parametrisation": parametrisation, "offset": offset, "vertices": len(u)}
+    return straight_morph(a, b, p, q, method, meta)
