@@ -103,7 +103,8 @@ def as_ring(shape, name: str = "shape") -> np.ndarray:
             f"{name}: a polygon needs at least 3 distinct vertices, {len(pts)} provided"
         )
     area = signed_area(pts)
-    if abs(area) <= tol.area * scale_of(pts) ** 2:
+    span = pts.max(axis=0) - pts.min(axis=0)
+    if abs(area) <= tol.area * float(span @ span):
         raise InvalidShapeError(f"{name}: the polygon has zero area (all vertices on a line?)")
     if area < 0:
         pts = pts[::-1].copy()

@@ -90,9 +90,8 @@ class Morph:
             if n_or_ts < 1:
                 raise InvalidOptionError(f"frames: expected at least 1 frame, got {n_or_ts}")
             ts = np.linspace(0.0, 1.0, int(n_or_ts))
-        else:
-            ts = np.atleast_1d(self._times(n_or_ts)).ravel()
-        return self._evaluate(self._times(ts))
+            return self._evaluate(ts)
+        return self._evaluate(np.atleast_1d(self._times(n_or_ts)).ravel())
 
     def _repr_svg_(self) -> str:
         from .io.svg_out import filmstrip_svg

@@ -156,9 +156,13 @@ class VertexPaths:
         dt = ts[:, None] - t0
         np.maximum(dt, 0.0, out=dt)  # rests before its first knot
         np.minimum(dt, h, out=dt)  # and after its last
-        if interpolation == "linear":
-            # Per coordinate on contiguous (T, M) arrays: broadcasting over a
-            # trailing axis of 2 is several times slower.
+        if interpolation == "linear" and dt.size < 4096:
+            # Small: fewest numpy calls. Large: per coordinate on contiguous
+            # (T, M) arrays, since broadcasting over a trailing axis of 2 is
+            # several times slower there.
+            out = np.take(p0.T, i0, axis=0)
+            out += dt[:, :, None] * np.take(vel.T, i0, axis=0)
+        elif interpolation == "linear":
             out = np.empty((len(ts), m, self.dim))
             for c in range(self.dim):
                 oc = np.take(p0[c], i0)

@@ -62,7 +62,9 @@ def _block(g: GrowthPaths, timing: str, vanish: bool, window):
         grown = idx / steps if steps > 0 else idx.astype(np.float64)
     times = 1.0 - grown if vanish else grown
     lo, hi = window
-    return lo + (hi - lo) * times, points, g.counts
+    if (lo, hi) != (0.0, 1.0):
+        times = lo + (hi - lo) * times
+    return times, points, g.counts
 
 
 def _stack(pieces) -> VertexPaths:
