@@ -1,0 +1,1 @@
+"""Comparison studies: metrics, a study runner, datasets and figures."""
