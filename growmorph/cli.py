@@ -3,6 +3,7 @@
     growmorph morph SOURCE TARGET -o out.svg [--gif out.gif] [--png out.png] [--json out.json]
     growmorph demo [--out DIR] [--example NAME]
     growmorph inspect FILE.svg
+    growmorph compare PAIRS.json --methods perimeter,linear,... --out DIR
 
 SOURCE and TARGET are ``file.svg`` or ``file.svg#id``. Errors print one line
 ``growmorph: error: ...`` and exit with status 1 (2 for bad usage);
@@ -139,6 +140,44 @@ def cmd_inspect(args):
     return 0
 
 
+def cmd_compare(args):
+    from .study.compare import compare
+    from .study.datasets import load_pairs
+    from .study.plots import filmstrip_grid, metric_bars
+
+    pairs = load_pairs(args.pairs)
+    if args.limit:
+        pairs = pairs[:args.limit]
+    methods = [m.strip() for m in args.methods.split(",") if m.strip()]
+    unknown = [m for m in methods if m not in METHODS]
+    if unknown:
+        raise GrowmorphError(f"unknown method(s) {unknown}; choose from {sorted(METHODS)}")
+    metrics = None if args.metrics == "all" else args.metrics.split(",")
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    table = compare(pairs, methods, frames=args.frames, metrics=metrics, workers=args.workers)
+    table.to_csv(out / "results.csv")
+    summary = table.summary()
+    (out / "summary.md").write_text(
+        f"# Study of {len(pairs)} pairs from {args.pairs}\n\n{args.frames} frames per morph; "
+        "pairs_with_crossings is the share of pairs with a proper crossing in an inner "
+        "frame.\n\n" + summary.to_markdown(), encoding="utf-8")
+    written = [out / "results.csv", out / "summary.md"]
+    if "crossing_frames" in table.columns:
+        written.append(metric_bars(table, "pairs_with_crossings", out / "crossings.png",
+                                   "pairs with a proper crossing"))
+    for metric in ("travel", "min_area_ratio"):
+        if metric in table.columns:
+            written.append(metric_bars(table, metric, out / f"{metric}.png"))
+    first = pairs[0]
+    written.append(filmstrip_grid(first["source"], first["target"], methods,
+                                  out / "filmstrip.png", title=first["name"]))
+    print(summary.to_markdown(), end="")
+    for path in written:
+        print(path)
+    return 0
+
+
 def _render_options(p):
     p.add_argument("--frames", type=int, default=60, help="frames of the animation (default 60)")
     p.add_argument("--duration", type=float, default=2.0, help="seconds per pass (default 2)")
@@ -193,6 +232,19 @@ def _parser():
                    choices=("tentacles", "horns", "spiral", "all"))
     _render_options(p)
     p.set_defaults(func=cmd_demo)
+
+    p = sub.add_parser("compare", help="run methods on a pairs file and write tables and figures")
+    p.add_argument("pairs", help="pairs file: {'pairs': [{'name', 'source', 'target'}, ...]}")
+    p.add_argument("--methods", default="perimeter,projection,auto,linear,sederberg",
+                   help="comma-separated method names")
+    p.add_argument("--frames", type=int, default=21)
+    p.add_argument("--metrics", default="all",
+                   help="comma-separated metric groups, or 'all' "
+                        "(crossings,first_crossing,area,travel,turning,endpoints,containment)")
+    p.add_argument("--out", default="study", help="folder for results.csv, summary.md, *.png")
+    p.add_argument("--workers", type=int, default=None, help="processes to run in parallel")
+    p.add_argument("--limit", type=int, default=None, help="only the first N pairs")
+    p.set_defaults(func=cmd_compare)
 
     p = sub.add_parser("inspect", help="list the shapes an SVG file holds")
     p.add_argument("file")

@@ -51,11 +51,11 @@ def first_crossing_time(morph: PathMorph, eps: float | None = None):
     time (stacked vertices may part crossing). Between two consecutive
     candidates nothing can start or stop crossing, so the answer is the
     first candidate after which the outline, looked at half-way to the
-    next candidate, has a proper crossing (so a touch, or a vertex sliding along an edge's
-    line as growth methods move stacked vertices along core arcs, is not).
-    A broad phase (GEOS's STRtree) keeps only pairs whose swept boxes meet. This is continuous collision
-    detection in 2D: it finds crossings that appear and vanish between two
-    sampled frames.
+    next candidate, has a proper crossing (so a touch, or a vertex sliding
+    along an edge's line as growth methods move stacked vertices along core
+    arcs, is not). A broad phase (GEOS's STRtree) keeps only pairs whose
+    swept boxes meet. This is continuous collision detection in 2D: it finds
+    crossings that appear and vanish between two sampled frames.
 
     Parameters
     ----------
@@ -97,7 +97,6 @@ def first_crossing_time(morph: PathMorph, eps: float | None = None):
 
 def _candidates(p0, p1, nxt, eps, scale):
     """Sorted times in [0, 1) of one linear interval at which a vertex meets an edge."""
-    m = len(p0)
     # swept boxes of vertices and of edges
     vlo, vhi = np.minimum(p0, p1), np.maximum(p0, p1)
     elo = np.minimum(vlo, vlo[nxt])
