@@ -8,7 +8,7 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
-from ..geometry import _crossing_pairs, crossing_frames, signed_area
+from ..geometry import crossing_frames, signed_area
 from ..morph import PathMorph
 from ..tolerance import scale_of, tol
 
@@ -88,9 +88,13 @@ def first_crossing_time(morph: PathMorph, eps: float | None = None):
         # cross at once, with no vertex inside an edge. Between two candidates
         # nothing can start crossing, so the middle of the gap tells.
         ts = np.union1d([0.0, 1.0], _candidates(p0, p1, nxt, eps, scale))
-        for t, t_next in zip(ts[:-1], ts[1:]):
-            mid = 0.5 * (t + t_next)
-            if len(_crossing_pairs(p0 + mid * (p1 - p0), scale)):
+        mids = 0.5 * (ts[:-1] + ts[1:])
+        for lo in range(0, len(mids), 128):  # all the gaps' middles in one sweep
+            chunk = mids[lo:lo + 128]
+            frames = p0[None] + chunk[:, None, None] * (p1 - p0)[None]
+            hit = np.flatnonzero(crossing_frames(frames, inner_only=False))
+            if len(hit):
+                t = ts[lo + hit[0]]
                 return float(knots[k] + t * (knots[k + 1] - knots[k]))
     return None
 
@@ -142,7 +146,10 @@ def _candidates(p0, p1, nxt, eps, scale):
         # inside the edge or at its ends: a vertex passing through another
         # vertex (an edge folding over) is an event too
         times.append(t[(s >= -1e-9) & (s <= 1 + 1e-9)])
-    return np.unique(np.concatenate(times)) if times else []
+    if not times:
+        return []
+    # stacked vertices give the same root many times over, up to rounding
+    return np.unique(np.round(np.concatenate(times), 12))
 
 
 def area_curve(morph, frames: int = 65) -> dict:
