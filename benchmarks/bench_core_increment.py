@@ -20,7 +20,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from _flubber import flubber_results
+from peers.flubber import flubber_results
 
 import growmorph
 from growmorph import crossing_frames

@@ -1,0 +1,71 @@
+"""Peers side by side: flubber's frames scored with our metrics, next to our methods.
+
+flubber (npm) is run with node on the same pairs; its frames are linear
+interpolations of matched points, so its morph is a vertex-path morph from
+its first to its last frame, and every metric of ``growmorph.study`` applies.
+Skipped with a message where node is missing. GSAP MorphSVG is not run yet.
+
+Usage: ``python benchmarks/peers/study.py [PAIRS.json] [--methods a,b] [--out DIR]``
+"""
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from peers.flubber import flubber_results  # noqa: E402
+
+from growmorph import PathMorph, VertexPaths  # noqa: E402
+from growmorph.study import metrics as M  # noqa: E402
+from growmorph.study.compare import Table, compare  # noqa: E402
+from growmorph.study.datasets import load_pairs  # noqa: E402
+
+DEFAULT_PAIRS = Path(__file__).resolve().parents[3] / "shared" / "corpus" / "dev_pairs.json"
+
+
+def flubber_rows(pairs_file, pairs, frames=21):
+    results = flubber_results(pairs_file, runs=3)
+    if results is None:
+        return []
+    rows = []
+    for p, r in zip(pairs, results):
+        f = np.asarray(r["frames"], dtype=np.float64)
+        vp = VertexPaths(np.tile([0.0, 1.0], (f.shape[1], 1)), np.stack([f[0], f[-1]], axis=1))
+        m = PathMorph(np.asarray(p["source"]), np.asarray(p["target"]), vp, "flubber")
+        row = {"pair": p["name"], "method": "flubber", "status": "ok",
+               "vertices": f.shape[1], "seconds": r["array"] / 1e3}
+        row["crossing_frames"], row["crossing_share"] = M.crossing_share(m, frames)
+        row["first_crossing_t"] = M.first_crossing_time(m)
+        a = M.area_curve(m)
+        row["min_area_ratio"], row["area_monotonic"] = a["min_area_ratio"], a["monotonic"]
+        row["travel"] = M.travel(m)
+        row["turning_distortion"] = M.turning_distortion(m)
+        rows.append(row)
+    return rows
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("pairs", nargs="?", default=str(DEFAULT_PAIRS))
+    ap.add_argument("--methods", default="perimeter,projection,auto,linear,edge-angle")
+    ap.add_argument("--out", default=None, help="write results.csv and summary.md here")
+    args = ap.parse_args(argv)
+    pairs = load_pairs(args.pairs)
+    groups = ["crossings", "first_crossing", "area", "travel", "turning"]
+    ours = compare(pairs, args.methods.split(","), metrics=groups, progress=False)
+    table = Table(ours.rows + flubber_rows(args.pairs, pairs), ours.columns)
+    summary = table.summary()
+    print(summary.to_markdown(["method", "ok", "pairs_with_crossings", "median_first_crossing_t",
+                               "median_min_area_ratio", "median_travel", "median_ms"]))
+    if args.out:
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        table.to_csv(out / "results.csv")
+        (out / "summary.md").write_text(summary.to_markdown(), encoding="utf-8")
+
+
+if __name__ == "__main__":
+    main()
