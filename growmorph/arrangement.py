@@ -120,9 +120,8 @@ def arrange(ring_a, ring_b) -> Arrangement:
         half_edges.append(edges)
     reps = _interior_points(faces)
     xs, ys = shapely.get_x(reps), shapely.get_y(reps)
+    # a handful of points: preparing the polygons would cost more than it saves
     pa, pb = ring_polygon(ring_a), ring_polygon(ring_b)
-    shapely.prepare(pa)
-    shapely.prepare(pb)
     return Arrangement(
         points=points,
         shells=shells,

@@ -58,6 +58,7 @@ class VertexPaths:
         self.counts = counts
         self._slopes = None  # PCHIP slopes, computed on first cubic evaluation
         self._seg = None  # segment table, computed on first evaluation
+        self._inner = None  # inner knot times for small evaluations
 
     @classmethod
     def from_lists(cls, times, points):
@@ -121,12 +122,23 @@ class VertexPaths:
         """
         m, k = self.times.shape
         nt = len(ts)
+        if m * k * nt <= 65536:  # small: one broadcast comparison is cheapest
+            inner = self._inner_times()  # (M, K-2), +inf past each path's inner knots
+            return (inner[None, :, :] <= ts[:, None, None]).sum(axis=2)
         q = np.arange(k)[None, :]
         inner = (q >= 1) & (q < (self.counts - 1)[:, None])
         rows = np.broadcast_to(np.arange(m)[:, None], (m, k))[inner]
         first = np.searchsorted(ts, self.times[inner], side="left")
         hist = np.bincount(first * m + rows, minlength=(nt + 1) * m).reshape(nt + 1, m)
         return np.cumsum(hist[:nt], axis=0, dtype=np.intp)
+
+    def _inner_times(self) -> np.ndarray:
+        """(M, K - 2) times of the inner knots, +inf where a path has fewer."""
+        if self._inner is None:
+            k = self.times.shape[1]
+            q = np.arange(1, k - 1)[None, :]
+            self._inner = np.where(q < (self.counts - 1)[:, None], self.times[:, 1:-1], np.inf)
+        return self._inner
 
     def evaluate(self, ts, interpolation: str = "linear") -> np.ndarray:
         """Positions at times ``ts``: ``(T, M, D)`` float64.
