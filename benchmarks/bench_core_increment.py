@@ -51,18 +51,32 @@ def crossing_share(pairs, **opts):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("pairs", nargs="?", default=str(DEFAULT_PAIRS))
-    ap.add_argument("--runs", type=int, default=7)
+    ap.add_argument("--runs", type=int, default=5, help="runs per pair in a round")
+    ap.add_argument("--rounds", type=int, default=3, help="alternating rounds of ours and flubber")
     ap.add_argument("--quick", action="store_true", help="skip the slow 'auto' quality rows")
     args = ap.parse_args(argv)
     pairs = json.loads(Path(args.pairs).read_text())["pairs"]
     sizes = np.array([len(p["source"]) + len(p["target"]) for p in pairs])
     print(f"{len(pairs)} pairs from {args.pairs}; vertices per pair (source + target): "
-          f"median {int(np.median(sizes))}, max {sizes.max()}; {args.runs} runs each\n")
+          f"median {int(np.median(sizes))}, max {sizes.max()}; {args.runs} runs per pair in "
+          f"each of {args.rounds} rounds\n")
 
     for p in pairs[:5]:  # warm up imports and caches
         growmorph.morph(p["source"], p["target"]).frames(21)
-    ours = np.array([time_pair(p, args.runs) for p in pairs])
-    fl = flubber_results(args.pairs, args.runs)
+    # Alternate ours and flubber in rounds, so that drifts of the machine's
+    # speed hit both alike; each figure is the median over the rounds.
+    rounds_ours, rounds_fl = [], []
+    for _ in range(args.rounds):
+        rounds_ours.append([time_pair(p, args.runs) for p in pairs])
+        res = flubber_results(args.pairs, args.runs)
+        if res:
+            rounds_fl.append(res)
+    ours = np.median(np.array(rounds_ours), axis=0)
+    fl = None
+    if rounds_fl:
+        fl = [{"string": float(np.median([r[i]["string"] for r in rounds_fl])),
+               "array": float(np.median([r[i]["array"] for r in rounds_fl])),
+               "frames": rounds_fl[0][i]["frames"]} for i in range(len(pairs))]
 
     print("1. time per pair: morph() + frames(21), method='perimeter' (median ms)")
     print(f"{'vertices':>12} {'pairs':>6} {'growmorph':>10} {'flubber str':>12} "
