@@ -8,7 +8,7 @@ of one face and ``v -> u`` of another), never by matching coordinates with
 a tolerance.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import shapely
@@ -49,16 +49,20 @@ class Arrangement:
     in_b: np.ndarray
     owner: dict
     half_edges: list
+    _neighbours: dict = field(default_factory=dict, repr=False, compare=False)
 
     def cycles(self, face):
         return [self.shells[face], *self.holes[face]]
 
     def neighbours(self, face):
-        """Faces sharing at least one edge with ``face``."""
-        owner = self.owner
-        out = {owner.get((v, u)) for u, v in self.half_edges[face]}
-        out.discard(None)
-        out.discard(face)
+        """Faces sharing at least one edge with ``face`` (computed once per face)."""
+        out = self._neighbours.get(face)
+        if out is None:
+            owner = self.owner
+            out = {owner.get((v, u)) for u, v in self.half_edges[face]}
+            out.discard(None)
+            out.discard(face)
+            self._neighbours[face] = out
         return out
 
 
