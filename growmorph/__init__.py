@@ -5,8 +5,9 @@ without a closing vertex. Every function taking a shape also takes a shapely
 ``Polygon``.
 """
 
+from . import core_increment  # the package, callable as core_increment(source, target, ...)
 from .api import METHODS, morph
-from .core_increment import Decomposition, Part, core_increment, decompose
+from .core_increment import Decomposition, Part, decompose
 from .errors import (
     ContainmentError,
     GrowmorphError,

@@ -45,3 +45,14 @@ class UnsupportedShapeError(GrowmorphError):
 
 class InvalidOptionError(GrowmorphError, ValueError):
     """An option has an unknown name or a value out of its range."""
+
+
+def check_choice(name: str, value, choices):
+    """Raise :class:`InvalidOptionError` unless ``value`` is one of ``choices``."""
+    try:
+        ok = value in choices
+    except TypeError:  # an unhashable value for a dict or set of choices
+        ok = False
+    if not ok:
+        raise InvalidOptionError(f"{name}: expected one of {tuple(choices)}, got {value!r}")
+    return value

@@ -10,7 +10,7 @@ morph targets. Methods made of vertex paths are :class:`PathMorph`; others
 
 import numpy as np
 
-from .errors import InvalidOptionError
+from .errors import InvalidOptionError, check_choice
 from .paths import INTERPOLATIONS, VertexPaths
 
 __all__ = ["Morph", "PathMorph"]
@@ -118,10 +118,7 @@ class PathMorph(Morph):
 
     def __init__(self, source, target, paths: VertexPaths, method: str,
                  interpolation: str = "linear", meta: dict | None = None):
-        if interpolation not in INTERPOLATIONS:
-            raise InvalidOptionError(
-                f"interpolation: expected one of {INTERPOLATIONS}, got {interpolation!r}"
-            )
+        check_choice("interpolation", interpolation, INTERPOLATIONS)
         super().__init__(source, target, method, meta)
         self.paths = paths
         self.interpolation = interpolation

@@ -17,7 +17,7 @@ coordinate, which never overshoots the two knots it joins.
 
 import numpy as np
 
-from .errors import InvalidOptionError
+from .errors import check_choice
 
 __all__ = ["INTERPOLATIONS", "VertexPaths"]
 
@@ -148,10 +148,7 @@ class VertexPaths:
         ts : (T,) array-like of float
         interpolation : {'linear', 'cubic'}
         """
-        if interpolation not in INTERPOLATIONS:
-            raise InvalidOptionError(
-                f"interpolation: expected one of {INTERPOLATIONS}, got {interpolation!r}"
-            )
+        check_choice("interpolation", interpolation, INTERPOLATIONS)
         ts = np.asarray(ts, dtype=np.float64).ravel()
         m, k = self.times.shape
         if m == 0:

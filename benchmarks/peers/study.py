@@ -16,12 +16,11 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from peers.flubber import flubber_results  # noqa: E402
-
 from growmorph import PathMorph, VertexPaths  # noqa: E402
 from growmorph.study import metrics as M  # noqa: E402
 from growmorph.study.compare import Table, compare  # noqa: E402
 from growmorph.study.datasets import load_pairs  # noqa: E402
+from peers.flubber import flubber_results  # noqa: E402
 
 DEFAULT_PAIRS = Path(__file__).resolve().parents[3] / "shared" / "corpus" / "dev_pairs.json"
 

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from ..errors import InvalidOptionError
+from ..errors import check_choice
 from ..geometry import as_ring
 from ..morph import Morph
 from ..tolerance import tol
@@ -122,9 +122,7 @@ def edge_angle(source, target, method: str = "edge-angle", correspondence_method
     -------
     EdgeAngleMorph
     """
-    if correspondence_method not in CORRESPONDENCES:
-        raise InvalidOptionError(f"correspondence_method: expected one of {CORRESPONDENCES}, "
-                                 f"got {correspondence_method!r}")
+    check_choice("correspondence_method", correspondence_method, CORRESPONDENCES)
     a = as_ring(source, "source")
     b = as_ring(target, "target")
     if correspondence_method == "sederberg":

@@ -4,7 +4,7 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon, box
 
-from ..errors import InvalidOptionError, UnsupportedShapeError
+from ..errors import UnsupportedShapeError, check_choice
 from ..geometry import arc_parameters, as_ring
 from ._common import straight_morph
 
@@ -103,9 +103,7 @@ def merging(source, target, method: str = "merging", parametrisation: str = "arc
     UnsupportedShapeError
         ``'angle'`` with a ring that is not star-shaped.
     """
-    if parametrisation not in PARAMETRISATIONS:
-        raise InvalidOptionError(
-            f"parametrisation: expected one of {PARAMETRISATIONS}, got {parametrisation!r}")
+    check_choice("parametrisation", parametrisation, PARAMETRISATIONS)
     a = as_ring(source, "source")
     b = as_ring(target, "target")
     ua = _parameters(a, parametrisation, "source")

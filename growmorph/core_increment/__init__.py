@@ -3,11 +3,18 @@
 The intersection of the two shapes (the core) stays fixed; the parts of the
 source wither into it and the parts of the target grow out of it. No
 correspondence is computed.
+
+This package is callable: ``growmorph.core_increment(source, target, ...)``
+is :func:`core_increment`, while ``growmorph.core_increment.growing`` and
+the other steps stay importable as modules.
 """
+
+import sys
+import types
 
 import numpy as np
 
-from ..errors import InvalidOptionError
+from ..errors import InvalidOptionError, check_choice
 from ..geometry import as_ring, crossing_frames
 from ..geometry import resample as resample_ring
 from ..morph import PathMorph
@@ -156,15 +163,10 @@ def core_increment(source, target, method: str = "perimeter", *, core=None,
     >>> m.frames(5).shape[0], bool(np.allclose(m.at(0.0)[0], m.at(1.0)[0]))
     (5, True)
     """
-    allowed = (*GROWING_METHODS[:3], "auto")
-    if method not in allowed:
-        raise InvalidOptionError(f"method: expected one of {allowed}, got {method!r}")
-    if projection_steps not in (1, 2):
-        raise InvalidOptionError(f"projection_steps: expected 1 or 2, got {projection_steps!r}")
-    if timing not in TIMINGS:
-        raise InvalidOptionError(f"timing: expected one of {TIMINGS}, got {timing!r}")
-    if schedule not in SCHEDULES:
-        raise InvalidOptionError(f"schedule: expected one of {SCHEDULES}, got {schedule!r}")
+    check_choice("method", method, (*GROWING_METHODS[:3], "auto"))
+    check_choice("projection_steps", projection_steps, (1, 2))
+    check_choice("timing", timing, TIMINGS)
+    check_choice("schedule", schedule, SCHEDULES)
     a = as_ring(source, "source")
     b = as_ring(target, "target")
     length = _resample_length(resample, a, b)
@@ -194,3 +196,13 @@ def core_increment(source, target, method: str = "perimeter", *, core=None,
                     "schedule": schedule},
     }
     return PathMorph(a, b, paths, method, interpolation, meta)
+
+
+class _CallablePackage(types.ModuleType):
+    """The package, callable as its main function (the function and the package share a name)."""
+
+    def __call__(self, *args, **kwargs):
+        return core_increment(*args, **kwargs)
+
+
+sys.modules[__name__].__class__ = _CallablePackage

@@ -30,7 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import InvalidOptionError
+from ..errors import InvalidOptionError, check_choice
 
 __all__ = ["GROWING_METHODS", "GrowthPaths", "grow"]
 
@@ -74,7 +74,7 @@ def grow(method: str, c1, c0) -> GrowthPaths:
         return projection(c1, c0, steps=1)
     if method == "projection-2":
         return projection(c1, c0, steps=2)
-    raise InvalidOptionError(f"method: expected one of {GROWING_METHODS}, got {method!r}")
+    check_choice("method", method, GROWING_METHODS)
 
 
 def _level_plan(n1: int, n0: int):

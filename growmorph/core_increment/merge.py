@@ -27,7 +27,7 @@ when only one kind of part exists it takes the whole interval).
 
 import numpy as np
 
-from ..errors import InvalidOptionError
+from ..errors import check_choice
 from ..paths import VertexPaths
 from .decompose import VANISH, Decomposition
 from .growing import GrowthPaths
@@ -111,10 +111,8 @@ def merge(dec: Decomposition, growth: dict, timing: str = "steps",
     VertexPaths
         In ring order, counter-clockwise.
     """
-    if timing not in TIMINGS:
-        raise InvalidOptionError(f"timing: expected one of {TIMINGS}, got {timing!r}")
-    if schedule not in SCHEDULES:
-        raise InvalidOptionError(f"schedule: expected one of {SCHEDULES}, got {schedule!r}")
+    check_choice("timing", timing, TIMINGS)
+    check_choice("schedule", schedule, SCHEDULES)
     parts = [p for p in dec.parts if p.id in growth]
     windows = {VANISH: (0.0, 1.0), "grow": (0.0, 1.0)}
     if schedule == "sequential" and len({p.kind for p in parts}) == 2:

@@ -46,3 +46,10 @@ def test_repr_svg_is_a_filmstrip():
     svg = m._repr_svg_()
     assert svg.startswith("<svg") and svg.count("<path") == 5
     assert "method='perimeter'" in repr(m)
+
+
+def test_core_increment_is_callable_and_a_package():
+    import growmorph.core_increment.growing as growing
+
+    m = growmorph.core_increment(square(), square(1, 1), method="projection")
+    assert m.method == "projection" and "projection" in growing.GROWING_METHODS
