@@ -3,7 +3,8 @@
 flubber (npm) is run with node on the same pairs; its frames are linear
 interpolations of matched points, so its morph is a vertex-path morph from
 its first to its last frame, and every metric of ``growmorph.study`` applies.
-Skipped with a message where node is missing. GSAP MorphSVG is not run yet.
+GSAP's MorphSVGPlugin runs headless in jsdom (``peers/gsap.py``). Both are
+skipped with a message where node is missing.
 
 Usage: ``python benchmarks/peers/study.py [PAIRS.json] [--methods a,b] [--out DIR]``
 """
@@ -21,28 +22,34 @@ from growmorph.study import metrics as M  # noqa: E402
 from growmorph.study.compare import Table, compare  # noqa: E402
 from growmorph.study.datasets import load_pairs  # noqa: E402
 from peers.flubber import flubber_results  # noqa: E402
+from peers.gsap import gsap_results  # noqa: E402
 
 DEFAULT_PAIRS = Path(__file__).resolve().parents[3] / "shared" / "corpus" / "dev_pairs.json"
 
 
-def flubber_rows(pairs_file, pairs, frames=21):
-    results = flubber_results(pairs_file, runs=3)
-    if results is None:
-        return []
+def _score(name, pair, start, end, seconds, frames):
+    """A study row for a peer's straight vertex-path morph from ``start`` to ``end``."""
+    vp = VertexPaths(np.tile([0.0, 1.0], (len(start), 1)), np.stack([start, end], axis=1))
+    m = PathMorph(np.asarray(pair["source"]), np.asarray(pair["target"]), vp, name)
+    row = {"pair": pair["name"], "method": name, "status": "ok", "vertices": len(start),
+           "seconds": seconds}
+    row["crossing_frames"], row["crossing_share"] = M.crossing_share(m, frames)
+    row["first_crossing_t"] = M.first_crossing_time(m)
+    a = M.area_curve(m)
+    row["min_area_ratio"], row["area_monotonic"] = a["min_area_ratio"], a["monotonic"]
+    row["travel"] = M.travel(m)
+    row["turning_distortion"] = M.turning_distortion(m)
+    return row
+
+
+def peer_rows(pairs_file, pairs, frames=21):
+    """Rows for flubber (its frames are linear between its first and last) and GSAP."""
     rows = []
-    for p, r in zip(pairs, results):
+    for p, r in zip(pairs, flubber_results(pairs_file, runs=3) or []):
         f = np.asarray(r["frames"], dtype=np.float64)
-        vp = VertexPaths(np.tile([0.0, 1.0], (f.shape[1], 1)), np.stack([f[0], f[-1]], axis=1))
-        m = PathMorph(np.asarray(p["source"]), np.asarray(p["target"]), vp, "flubber")
-        row = {"pair": p["name"], "method": "flubber", "status": "ok",
-               "vertices": f.shape[1], "seconds": r["array"] / 1e3}
-        row["crossing_frames"], row["crossing_share"] = M.crossing_share(m, frames)
-        row["first_crossing_t"] = M.first_crossing_time(m)
-        a = M.area_curve(m)
-        row["min_area_ratio"], row["area_monotonic"] = a["min_area_ratio"], a["monotonic"]
-        row["travel"] = M.travel(m)
-        row["turning_distortion"] = M.turning_distortion(m)
-        rows.append(row)
+        rows.append(_score("flubber", p, f[0], f[-1], r["array"] / 1e3, frames))
+    for p, r in zip(pairs, gsap_results(pairs_file, runs=3) or []):
+        rows.append(_score("gsap-morphsvg", p, r["start"], r["end"], r["ms"] / 1e3, frames))
     return rows
 
 
@@ -55,7 +62,7 @@ def main(argv=None):
     pairs = load_pairs(args.pairs)
     groups = ["crossings", "first_crossing", "area", "travel", "turning"]
     ours = compare(pairs, args.methods.split(","), metrics=groups, progress=False)
-    table = Table(ours.rows + flubber_rows(args.pairs, pairs), ours.columns)
+    table = Table(ours.rows + peer_rows(args.pairs, pairs), ours.columns)
     summary = table.summary()
     print(summary.to_markdown(["method", "ok", "pairs_with_crossings", "median_first_crossing_t",
                                "median_min_area_ratio", "median_travel", "median_ms"]))
