@@ -223,10 +223,11 @@ def decompose_rings(a, b, core=None) -> Decomposition:
             runs[int(labels[s])].append((int(s), int((e - s) % n) or n))
 
     core_pts = arr.points[cyc]
+    areas = arr.area.tolist()
     items = []
     for idx, comp in enumerate(comps):
         cycles = _boundary_cycles(arr, comp)
-        area = float(arr.area[list(comp)].sum())
+        area = sum(areas[f] for f in comp)
         if runs[idx]:
             start, edges = max(runs[idx], key=lambda r: r[1])
             c1_ids = _free_chain(cycles, cyc, start, edges)
@@ -329,15 +330,18 @@ def _boundary_cycles(arr: Arrangement, comp, exclude=frozenset()) -> list:
 def _free_chain(cycles, cyc, start, edges):
     """C1 of a part: its outline from v_I0 to v_I1 away from the core."""
     n = len(cyc)
-    v0, after0 = cyc[start % n], cyc[(start + 1) % n]
-    v1, before1 = cyc[(start + edges) % n], cyc[(start + edges - 1) % n]
+    v0, after0 = int(cyc[start % n]), int(cyc[(start + 1) % n])
+    v1, before1 = int(cyc[(start + edges) % n]), int(cyc[(start + edges - 1) % n])
     for r in cycles:
-        m = len(r)
+        ids = r.tolist()
+        m = len(ids)
         # where the outline leaves the contact chain at v_I0 and enters it at v_I1
-        i0 = [i for i in np.flatnonzero(r == v0).tolist() if r[i - 1] == after0]
-        i1 = [i for i in np.flatnonzero(r == v1).tolist() if r[(i + 1) % m] == before1]
-        if i0 and i1:
-            return r[(i0[0] + np.arange((i1[0] - i0[0]) % m + 1)) % m]
+        i0 = next((i for i, x in enumerate(ids) if x == v0 and ids[i - 1] == after0), None)
+        i1 = next((i for i, x in enumerate(ids) if x == v1 and ids[(i + 1) % m] == before1),
+                  None)
+        if i0 is not None and i1 is not None:
+            length = (i1 - i0) % m
+            return np.array((ids[i0:] + ids[:i0])[:length + 1], dtype=np.int64)
     raise UnsupportedShapeError("a part's outline does not contain its contact chain")
 
 
