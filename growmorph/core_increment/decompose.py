@@ -37,7 +37,7 @@ from shapely.geometry import LinearRing, Point, Polygon
 from ..arrangement import Arrangement, arrange
 from ..errors import InvalidOptionError, NoOverlapError, UnsupportedShapeError
 from ..geometry import as_ring
-from ..tolerance import TINY, scale_of, tol
+from ..tolerance import TINY, tol
 
 __all__ = ["GROW", "VANISH", "Decomposition", "Part", "decompose"]
 
@@ -173,7 +173,8 @@ def decompose(source, target, core=None) -> Decomposition:
 def decompose_rings(a, b, core=None) -> Decomposition:
     """:func:`decompose` for rings that are already normalised."""
     arr = arrange(a, b)
-    scale = scale_of(a, b)
+    span = arr.points.max(axis=0) - arr.points.min(axis=0)  # the noded vertices: both rings
+    scale = max(float(np.hypot(span[0], span[1])), TINY)
     both = np.flatnonzero(arr.in_a & arr.in_b & (arr.area > tol.area * scale**2))
     if len(both) == 0:
         raise NoOverlapError(
@@ -305,7 +306,7 @@ def _boundary_cycles(arr: Arrangement, comp, exclude=frozenset()) -> list:
         out[u].append(v)
     p = arr.points
     used, cycles = set(), []
-    for h0 in sorted(bnd):
+    for h0 in bnd:
         if h0 in used:
             continue
         cyc = [h0[0]]
