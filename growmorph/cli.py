@@ -240,7 +240,7 @@ def _parser():
     p.add_argument("--frames", type=int, default=21)
     p.add_argument("--metrics", default="all",
                    help="comma-separated metric groups, or 'all' "
-                        "(crossings,first_crossing,area,travel,turning,endpoints,containment)")
+                        "(crossings,first_crossing,area,travel,turning,edges,endpoints,containment)")
     p.add_argument("--out", default="study", help="folder for results.csv, summary.md, *.png")
     p.add_argument("--workers", type=int, default=None, help="processes to run in parallel")
     p.add_argument("--limit", type=int, default=None, help="only the first N pairs")

@@ -30,6 +30,7 @@ METRICS = {
     "area": ("min_area_ratio", "area_monotonic"),
     "travel": ("travel",),
     "turning": ("turning_distortion",),
+    "edges": ("edge_length_distortion",),
     "endpoints": ("endpoint_error",),
     "containment": ("core_covered", "vanish_monotonic", "grow_monotonic"),
 }
@@ -165,6 +166,8 @@ def _row(task):
             row["travel"] = M.travel(m)
         if "turning" in groups:
             row["turning_distortion"] = M.turning_distortion(m)
+        if "edges" in groups:
+            row["edge_length_distortion"] = M.edge_length_distortion(m)
         if "endpoints" in groups:
             row["endpoint_error"] = M.endpoint_error(m)
         if "containment" in groups:

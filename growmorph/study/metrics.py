@@ -15,6 +15,7 @@ from ..tolerance import scale_of, tol
 __all__ = [
     "area_curve",
     "crossing_share",
+    "edge_length_distortion",
     "endpoint_error",
     "first_crossing_time",
     "growth_containment",
@@ -182,6 +183,24 @@ def travel(morph, frames: int = 65) -> float:
         return float(morph.paths.travel().sum() / size)
     f = morph.frames(frames)
     return float(np.linalg.norm(np.diff(f, axis=0), axis=2).sum() / size)
+
+
+def edge_length_distortion(morph, frames: int = 65) -> float:
+    """How far the edge lengths stray from the straight blend of their end lengths.
+
+    At each frame, every edge's length is compared with ``(1 - t) L(0) + t L(1)``;
+    the metric is the mean absolute difference over all edges and frames,
+    relative to the mean blended edge length. Zero when every edge changes
+    length linearly (uniform scaling, Sederberg's edge-angle blend); large
+    when edges collapse half-way (a shape turning by straight vertex paths)
+    or stretch and come back.
+    """
+    ts = np.linspace(0.0, 1.0, frames)
+    f = morph.frames(ts)
+    length = np.hypot(*(np.roll(f, -1, axis=1) - f).transpose(2, 0, 1))
+    blend = (1 - ts)[:, None] * length[0] + ts[:, None] * length[-1]
+    unit = max(float(blend.mean()), tol.length * scale_of(f.reshape(-1, 2)))
+    return float(np.abs(length - blend).mean() / unit)
 
 
 def turning_distortion(morph, frames: int = 65) -> float:

@@ -71,6 +71,15 @@ def test_area_travel_turning_endpoint():
     size = np.hypot(2, 2)
     assert M.travel(m) == pytest.approx((0 + 1 + np.sqrt(2) + 1) / size)
     assert M.turning_distortion(m) == pytest.approx(0.0)
+    assert M.edge_length_distortion(m) == pytest.approx(0.0, abs=1e-12)  # uniform scaling
+    stretch = straight(square(), square() * [2.0, 1.0])  # edges change length linearly
+    assert M.edge_length_distortion(stretch) == pytest.approx(0.0, abs=1e-12)
+    # a square turned a quarter by straight paths: its edges shrink to 1/sqrt(2) half-way
+    turn = straight(square() - 1, np.roll(square() - 1, -1, axis=0))
+    assert M.edge_length_distortion(turn, 3) == pytest.approx((1 - 0.5 ** 0.5) / 3)
+    ea = growmorph.morph(square() - 1, np.roll(square() - 1, -1, axis=0) @ [[0, 1], [-1, 0]],
+                         method="edge-angle")
+    assert M.edge_length_distortion(ea) < 1e-9
     assert M.endpoint_error(growmorph.morph(star(5), circle(20))) < 1e-12
 
 
