@@ -1,0 +1,1 @@
+"""The growmorph editor (PySide6). ``gui.model`` is plain Python; the widgets observe it."""

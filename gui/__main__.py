@@ -1,0 +1,7 @@
+"""``python -m gui``: the editor."""
+
+import sys
+
+from .app import main
+
+sys.exit(main())

@@ -1,0 +1,287 @@
+"""The main window: canvas, options panel, timeline, export; and the ``growmorph-editor`` command.
+
+Widgets write to the model and redraw from it; while a widget is set from
+the model its signals are blocked, so an update does not echo back.
+"""
+
+import argparse
+import sys
+from pathlib import Path
+
+from PySide6.QtCore import Qt, QTimer
+from PySide6.QtGui import QAction, QKeySequence
+from PySide6.QtWidgets import (
+    QApplication,
+    QComboBox,
+    QFileDialog,
+    QFormLayout,
+    QHBoxLayout,
+    QLabel,
+    QListWidget,
+    QMainWindow,
+    QMessageBox,
+    QPushButton,
+    QSlider,
+    QVBoxLayout,
+    QWidget,
+)
+
+from growmorph.errors import GrowmorphError
+
+from .canvas import Canvas
+from .model import OPTION_CHOICES, PART_METHODS, EditorModel
+
+SLIDER_STEPS = 1000
+
+
+class MainWindow(QMainWindow):
+    """The editor: a canvas of the model, its options, a timeline and export."""
+
+    def __init__(self, model: EditorModel | None = None):
+        super().__init__()
+        self.model = model or EditorModel()
+        self.path = None
+        self.setWindowTitle("growmorph editor")
+        self.canvas = Canvas(self.model)
+        self.canvas.part_clicked.connect(self.select_part)
+
+        # options panel
+        self.combos = {}
+        form = QFormLayout()
+        for name, choices in OPTION_CHOICES.items():
+            box = QComboBox()
+            for c in choices:
+                box.addItem(str(c), c)
+            box.currentIndexChanged.connect(lambda _i, n=name, b=box: self._option_from(n, b))
+            form.addRow(name.replace("_", " "), box)
+            self.combos[name] = box
+        self.parts = QListWidget()
+        self.parts.currentRowChanged.connect(self._part_row)
+        self.part_method = QComboBox()
+        self.part_method.addItem("(global method)", None)
+        for m in PART_METHODS:
+            self.part_method.addItem(m, m)
+        self.part_method.currentIndexChanged.connect(self._part_method_from)
+        self.banner = QLabel()
+        self.banner.setWordWrap(True)
+        self.banner.setStyleSheet("color: #a00000")
+        panel = QVBoxLayout()
+        panel.addLayout(form)
+        panel.addWidget(QLabel("parts (shift-click one on the canvas)"))
+        panel.addWidget(self.parts)
+        panel.addWidget(self.part_method)
+        panel.addWidget(self.banner)
+        panel.addStretch(1)
+
+        # timeline
+        self.slider = QSlider(Qt.Horizontal)
+        self.slider.setRange(0, SLIDER_STEPS)
+        self.slider.valueChanged.connect(lambda v: self.model.set_time(v / SLIDER_STEPS))
+        self.play = QPushButton("Play")
+        self.play.setCheckable(True)
+        self.play.toggled.connect(self._toggle_play)
+        self.timer = QTimer(self)
+        self.timer.setInterval(30)
+        self.timer.timeout.connect(self._tick)
+        self.time_label = QLabel()
+        self.crossings = QLabel()
+        timeline = QHBoxLayout()
+        for w in (self.play, self.slider, self.time_label, self.crossings):
+            timeline.addWidget(w)
+
+        left = QVBoxLayout()
+        left.addWidget(self.canvas, 1)
+        left.addLayout(timeline)
+        root = QHBoxLayout()
+        root.addLayout(left, 1)
+        side = QWidget()
+        side.setLayout(panel)
+        side.setFixedWidth(230)
+        root.addWidget(side)
+        central = QWidget()
+        central.setLayout(root)
+        self.setCentralWidget(central)
+        self._menus()
+        self.model.subscribe(self._on_model)
+        self._on_model("all")
+        self.resize(960, 640)
+
+    # -- menus -------------------------------------------------------------------------
+    def _menus(self):
+        def action(menu, text, slot, key=None):
+            a = QAction(text, self)
+            if key:
+                a.setShortcut(QKeySequence(key))
+            a.triggered.connect(slot)
+            menu.addAction(a)
+            return a
+
+        f = self.menuBar().addMenu("&File")
+        action(f, "Import source SVG...", lambda: self.import_dialog("source"))
+        action(f, "Import target SVG...", lambda: self.import_dialog("target"))
+        action(f, "Open project...", self.open_dialog, QKeySequence.Open)
+        action(f, "Save project", self.save, QKeySequence.Save)
+        action(f, "Export animated SVG...", lambda: self.export_dialog("svg"))
+        action(f, "Export GIF...", lambda: self.export_dialog("gif"))
+        e = self.menuBar().addMenu("&Edit")
+        action(e, "Undo", self.model.undo, QKeySequence.Undo)
+        action(e, "Redo", self.model.redo, QKeySequence.Redo)
+
+    # -- model -> widgets ----------------------------------------------------------------
+    def _on_model(self, what):
+        m = self.model
+        for name, box in self.combos.items():
+            box.blockSignals(True)
+            box.setCurrentIndex(max(box.findData(m.options[name]), 0))
+            box.blockSignals(False)
+        self.slider.blockSignals(True)
+        self.slider.setValue(round(m.time * SLIDER_STEPS))
+        self.slider.blockSignals(False)
+        self.time_label.setText(f"t = {m.time:.2f}")
+        if what != "time":
+            self._refresh_parts()
+            err = m.error
+            self.banner.setText("" if err is None else str(err))
+            n = int((m.crossing_frames() > 0).sum()) if m.morph is not None else 0
+            self.crossings.setText(f"{n} of 19 frames cross" if m.morph is not None else "")
+            self.statusBar().showMessage(
+                "ready" if m.morph is not None else (str(err) if err else "import two shapes"))
+
+    def _refresh_parts(self):
+        dec = self.model.decomposition
+        row = self.parts.currentRow()
+        self.parts.blockSignals(True)
+        self.parts.clear()
+        if dec is not None:
+            chosen = self.model.morph.meta.get("part_methods", {})
+            for p in dec.parts:
+                self.parts.addItem(f"{p.id}: {p.kind}, {chosen.get(p.id, '?')}")
+        self.parts.setCurrentRow(min(row, self.parts.count() - 1))
+        self.parts.blockSignals(False)
+        self._part_row(self.parts.currentRow())
+
+    # -- widgets -> model ----------------------------------------------------------------
+    def _option_from(self, name, box):
+        self.model.set_option(name, box.currentData())
+
+    def _part_row(self, row):
+        self.part_method.blockSignals(True)
+        self.part_method.setEnabled(row >= 0)
+        current = self.model.part_methods.get(row) if row >= 0 else None
+        self.part_method.setCurrentIndex(max(self.part_method.findData(current), 0))
+        self.part_method.blockSignals(False)
+
+    def select_part(self, part_id):
+        self.parts.setCurrentRow(part_id)
+
+    def _part_method_from(self, _index):
+        row = self.parts.currentRow()
+        if row >= 0:
+            self.model.set_part_method(row, self.part_method.currentData())
+
+    def _toggle_play(self, on):
+        self.play.setText("Pause" if on else "Play")
+        (self.timer.start if on else self.timer.stop)()
+
+    def _tick(self):
+        t = self.model.time + 0.01
+        self.model.set_time(0.0 if t > 1.0 else t)
+
+    # -- files -------------------------------------------------------------------------
+    def _guard(self, fn, *args):
+        try:
+            return fn(*args)
+        except (GrowmorphError, OSError) as err:
+            self.statusBar().showMessage(str(err))
+            self.banner.setText(str(err))
+            return None
+
+    def import_svg(self, role, path):
+        from growmorph.io.svg_in import read_shape
+
+        return self._guard(lambda: self.model.set_shape(role, read_shape(path)))
+
+    def import_dialog(self, role):
+        path, _ = QFileDialog.getOpenFileName(self, f"Import {role}", "", "SVG (*.svg)")
+        if path:
+            self.import_svg(role, path)
+
+    def open_dialog(self):
+        path, _ = QFileDialog.getOpenFileName(self, "Open project", "",
+                                              "growmorph project (*.growmorph.json)")
+        if path:
+            model = self._guard(EditorModel.load, path)
+            if model is not None:
+                QMessageBox.information(self, "growmorph", "Open the project with "
+                                        f"growmorph-editor {path}")
+
+    def save(self, path=None):
+        path = path or self.path
+        if path is None:
+            path, _ = QFileDialog.getSaveFileName(self, "Save project", "untitled.growmorph.json")
+            if not path:
+                return None
+        self.path = path
+        return self._guard(self.model.save, path)
+
+    def export(self, kind, path, frames=60):
+        from growmorph.io.raster import write_gif
+        from growmorph.io.svg_out import animated_svg, write_text
+
+        m = self.model.morph
+        if m is None:
+            self.statusBar().showMessage("nothing to export: " + str(self.model.error or ""))
+            return None
+        if kind == "svg":
+            return self._guard(write_text, animated_svg(m, frames=frames), path)
+        return self._guard(lambda: write_gif(m, path, frames=frames, progress=False))
+
+    def export_dialog(self, kind):
+        path, _ = QFileDialog.getSaveFileName(self, f"Export {kind.upper()}", f"morph.{kind}")
+        if path:
+            self.export(kind, path)
+
+    def screenshot(self, path):
+        self.canvas.fit()
+        return self.grab().save(str(path))
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="growmorph-editor", description="The growmorph editor.")
+    ap.add_argument("project", nargs="?", help="a .growmorph.json project to open")
+    ap.add_argument("--source", help="SVG for the source shape (file.svg or file.svg#id)")
+    ap.add_argument("--target", help="SVG for the target shape")
+    ap.add_argument("--method", help="morph method")
+    ap.add_argument("--save", help="save the project here, then go on")
+    ap.add_argument("--time", type=float, default=None, help="time to show, 0..1")
+    ap.add_argument("--screenshot", help="render the window to this PNG and exit")
+    args = ap.parse_args(argv)
+    app = QApplication.instance() or QApplication(sys.argv[:1])
+    try:
+        from growmorph.io.svg_in import read_shape
+
+        model = EditorModel.load(args.project) if args.project else EditorModel()
+        for role in ("source", "target"):
+            if getattr(args, role):
+                model.set_shape(role, read_shape(getattr(args, role)))
+        if args.method:
+            model.set_option("method", args.method)
+        if args.time is not None:
+            model.set_time(args.time)
+        if args.save:
+            model.save(args.save)
+    except (GrowmorphError, OSError, ValueError) as err:
+        print(f"growmorph-editor: error: {err}", file=sys.stderr)
+        return 1
+    window = MainWindow(model)
+    if args.screenshot:
+        window.show()
+        app.processEvents()
+        ok = window.screenshot(Path(args.screenshot))
+        return 0 if ok else 1
+    window.show()
+    return app.exec()
+
+
+if __name__ == "__main__":
+    sys.exit(main())
