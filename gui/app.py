@@ -5,17 +5,21 @@ the model its signals are blocked, so an update does not echo back.
 """
 
 import argparse
+import os
 import sys
+import tempfile
 from pathlib import Path
 
-from PySide6.QtCore import Qt, QTimer
+from PySide6.QtCore import QSettings, Qt, QTimer
 from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtWidgets import (
     QApplication,
+    QCheckBox,
     QComboBox,
     QFileDialog,
     QFormLayout,
     QHBoxLayout,
+    QInputDialog,
     QLabel,
     QListWidget,
     QMainWindow,
@@ -32,6 +36,13 @@ from .canvas import Canvas
 from .model import OPTION_CHOICES, PART_METHODS, EditorModel
 
 SLIDER_STEPS = 1000
+AUTOSAVE_MS = 30_000
+
+
+def autosave_path() -> Path:
+    """Where the editor keeps its recovery copy between saves."""
+    base = os.environ.get("GROWMORPH_EDITOR_HOME") or Path(tempfile.gettempdir()) / "growmorph"
+    return Path(base) / "autosave.growmorph.json"
 
 
 class MainWindow(QMainWindow):
@@ -70,6 +81,9 @@ class MainWindow(QMainWindow):
         panel.addWidget(QLabel("parts (shift-click one on the canvas)"))
         panel.addWidget(self.parts)
         panel.addWidget(self.part_method)
+        self.onion = QCheckBox("onion skin")
+        self.onion.toggled.connect(self._set_onion)
+        panel.addWidget(self.onion)
         panel.addWidget(self.banner)
         panel.addStretch(1)
 
@@ -104,6 +118,11 @@ class MainWindow(QMainWindow):
         self._menus()
         self.model.subscribe(self._on_model)
         self._on_model("all")
+        self.setAcceptDrops(True)
+        self.autosave = QTimer(self)
+        self.autosave.setInterval(AUTOSAVE_MS)
+        self.autosave.timeout.connect(self.write_autosave)
+        self.autosave.start()
         self.resize(960, 640)
 
     # -- menus -------------------------------------------------------------------------
@@ -119,13 +138,19 @@ class MainWindow(QMainWindow):
         f = self.menuBar().addMenu("&File")
         action(f, "Import source SVG...", lambda: self.import_dialog("source"))
         action(f, "Import target SVG...", lambda: self.import_dialog("target"))
+        action(f, "Source from a glyph...", lambda: self.glyph_dialog("source"))
+        action(f, "Target from a glyph...", lambda: self.glyph_dialog("target"))
         action(f, "Open project...", self.open_dialog, QKeySequence.Open)
         action(f, "Save project", self.save, QKeySequence.Save)
         action(f, "Export animated SVG...", lambda: self.export_dialog("svg"))
         action(f, "Export GIF...", lambda: self.export_dialog("gif"))
+        self.recent_menu = f.addMenu("Recent projects")
+        self._fill_recent()
         e = self.menuBar().addMenu("&Edit")
         action(e, "Undo", self.model.undo, QKeySequence.Undo)
         action(e, "Redo", self.model.redo, QKeySequence.Redo)
+        action(e, "Draw source", lambda: self.canvas.start_drawing("source"))
+        action(e, "Draw target", lambda: self.canvas.start_drawing("target"))
 
     # -- model -> widgets ----------------------------------------------------------------
     def _on_model(self, what):
@@ -179,6 +204,10 @@ class MainWindow(QMainWindow):
         if row >= 0:
             self.model.set_part_method(row, self.part_method.currentData())
 
+    def _set_onion(self, on):
+        self.canvas.onion = 2 if on else 0
+        self.canvas.redraw()
+
     def _toggle_play(self, on):
         self.play.setText("Pause" if on else "Play")
         (self.timer.start if on else self.timer.stop)()
@@ -206,6 +235,62 @@ class MainWindow(QMainWindow):
         if path:
             self.import_svg(role, path)
 
+    def import_glyph(self, role, char, font="DejaVu Sans"):
+        from growmorph.study.datasets import glyph
+
+        return self._guard(lambda: self.model.set_shape(role, glyph(char, font)))
+
+    def glyph_dialog(self, role):
+        char, ok = QInputDialog.getText(self, f"{role} from a glyph", "Character:")
+        if ok and char:
+            self.import_glyph(role, char[0])
+
+    def dragEnterEvent(self, event):
+        if event.mimeData().hasUrls():
+            event.acceptProposedAction()
+
+    def dropEvent(self, event):
+        """Dropped SVG files: the first fills the source if empty, else the target."""
+        for url in event.mimeData().urls():
+            role = "source" if self.model.outline("source") is None else "target"
+            self.import_svg(role, url.toLocalFile())
+
+    def _fill_recent(self):
+        self.recent_menu.clear()
+        for path in QSettings("growmorph", "editor").value("recent", [], type=list):
+            a = QAction(path, self)
+            a.triggered.connect(lambda _=False, p=path: self.statusBar().showMessage(
+                f"open it with: growmorph-editor {p}"))
+            self.recent_menu.addAction(a)
+
+    def _remember(self, path):
+        settings = QSettings("growmorph", "editor")
+        recent = [str(path)] + [p for p in settings.value("recent", [], type=list)
+                                if p != str(path)]
+        settings.setValue("recent", recent[:8])
+        self._fill_recent()
+
+    def write_autosave(self):
+        """Keep a recovery copy of unsaved work (removed when the editor closes cleanly)."""
+        if self.model.dirty:
+            path = autosave_path()
+            path.parent.mkdir(parents=True, exist_ok=True)
+            dirty = self.model.dirty
+            self._guard(self.model.save, path)
+            self.model.dirty = dirty  # a recovery copy is not a save
+
+    def closeEvent(self, event):
+        if self.model.dirty and not os.environ.get("GROWMORPH_EDITOR_NO_PROMPT"):
+            answer = QMessageBox.question(
+                self, "growmorph", "Save the changes before closing?",
+                QMessageBox.Save | QMessageBox.Discard | QMessageBox.Cancel)
+            if answer == QMessageBox.Cancel or (answer == QMessageBox.Save
+                                                and self.save() is None):
+                event.ignore()
+                return
+        autosave_path().unlink(missing_ok=True)
+        event.accept()
+
     def open_dialog(self):
         path, _ = QFileDialog.getOpenFileName(self, "Open project", "",
                                               "growmorph project (*.growmorph.json)")
@@ -222,7 +307,10 @@ class MainWindow(QMainWindow):
             if not path:
                 return None
         self.path = path
-        return self._guard(self.model.save, path)
+        saved = self._guard(self.model.save, path)
+        if saved is not None:
+            self._remember(saved)
+        return saved
 
     def export(self, kind, path, frames=60):
         from growmorph.io.raster import write_gif
@@ -260,7 +348,15 @@ def main(argv=None) -> int:
     try:
         from growmorph.io.svg_in import read_shape
 
-        model = EditorModel.load(args.project) if args.project else EditorModel()
+        recovery = autosave_path()
+        if args.project:
+            model = EditorModel.load(args.project)
+        elif recovery.exists() and not args.screenshot and not (args.source or args.target):
+            answer = QMessageBox.question(None, "growmorph",
+                                          "The editor did not close cleanly. Restore its work?")
+            model = EditorModel.load(recovery) if answer == QMessageBox.Yes else EditorModel()
+        else:
+            model = EditorModel()
         for role in ("source", "target"):
             if getattr(args, role):
                 model.set_shape(role, read_shape(getattr(args, role)))

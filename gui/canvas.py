@@ -39,6 +39,10 @@ class Canvas(QGraphicsView):
         self._fitted = False
         self.show_decomposition = True
         self.show_frame = True
+        self.onion = 0  # frames drawn faintly before and after the current time
+        self.drawing = None  # role being drawn, with its clicked points
+        self._points = []
+        self._vertex = None  # (role, index) of a vertex being dragged
         model.subscribe(self._on_model)
         self.redraw()
 
@@ -52,6 +56,13 @@ class Canvas(QGraphicsView):
         m = self.model
         # The frame first, the parts over it in light translucent colours, the
         # core opaque on top: the core never moves, and its colour stays true.
+        if self.onion and m.morph is not None:
+            ghost = QColor(FRAME_FILL)
+            ghost.setAlpha(35)
+            for k in range(1, self.onion + 1):
+                for t in (m.time - 0.08 * k, m.time + 0.08 * k):
+                    if 0.0 <= t <= 1.0:
+                        scene.addPolygon(_polygon(m.frame(t)), QPen(Qt.NoPen), QBrush(ghost))
         frame = m.frame() if self.show_frame else None
         if frame is not None:
             path = QPainterPath()
@@ -76,8 +87,49 @@ class Canvas(QGraphicsView):
             if m.error is not None and role == self.selected:
                 pen.setColor(QColor("red"))
             scene.addPolygon(_polygon(ring), pen)
-        if not self._fitted and m.ready:
+        if self.drawing and self._points:
+            pen = QPen(QColor("#d62728"), 1.5)
+            pen.setCosmetic(True)
+            pts = self._points
+            for a, b in zip(pts[:-1], pts[1:]):
+                scene.addLine(a[0], -a[1], b[0], -b[1], pen)
+            for x, y in pts:
+                scene.addEllipse(x - self._handle(), -y - self._handle(), 2 * self._handle(),
+                                 2 * self._handle(), pen)
+        if not self._fitted and (m.ready or m.placed("source") is not None):
             self.fit()
+
+    def _handle(self) -> float:
+        """Half the size of a vertex handle, in scene units (about 4 pixels)."""
+        return 4.0 / max(self.transform().m11(), 1e-12)
+
+    # -- drawing a polygon -------------------------------------------------------------
+    def start_drawing(self, role: str):
+        """Click vertices; Enter, or a click on the first vertex, closes the polygon."""
+        self.drawing, self._points = role, []
+        self.setCursor(Qt.CrossCursor)
+
+    def _finish_drawing(self):
+        role, pts = self.drawing, self._points
+        self.drawing, self._points = None, []
+        self.unsetCursor()
+        if len(pts) >= 3:
+            self.selected = role
+            self.model.set_shape(role, np.array(pts))
+        else:
+            self.redraw()
+
+    def _nearest_vertex(self, point):
+        """(role, index) of the placed vertex within a handle of ``point``, or None."""
+        for role in (self.selected, *(r for r in ("source", "target") if r != self.selected)):
+            ring = self.model.placed(role)
+            if ring is None:
+                continue
+            d = np.hypot(*(ring - point).T)
+            i = int(np.argmin(d))
+            if d[i] <= 2 * self._handle():
+                return role, i
+        return None
 
     def fit(self):
         rect = self.scene().itemsBoundingRect()
@@ -120,6 +172,20 @@ class Canvas(QGraphicsView):
 
     def mousePressEvent(self, event):
         point = self._model_point(event.position().toPoint())
+        if self.drawing and event.button() == Qt.LeftButton:
+            pts = self._points
+            if len(pts) >= 3 and np.hypot(*(point - pts[0])) <= 2 * self._handle():
+                self._finish_drawing()
+            else:
+                pts.append(point)
+                self.redraw()
+            return
+        if event.button() == Qt.LeftButton and event.modifiers() & Qt.AltModifier:
+            hit = self._nearest_vertex(point)
+            if hit is not None:  # alt-drag a vertex
+                self._vertex = hit
+                self.selected = hit[0]
+                return
         if event.button() == Qt.LeftButton:
             part = self._part_at(point) if event.modifiers() & Qt.ShiftModifier else None
             if part is not None:
@@ -134,6 +200,12 @@ class Canvas(QGraphicsView):
         super().mousePressEvent(event)
 
     def mouseMoveEvent(self, event):
+        if self._vertex is not None:
+            role, i = self._vertex
+            ring = self.model.placed(role).copy()
+            ring[i] = self._model_point(event.position().toPoint())
+            self.model.set_shape(role, ring, merge=True)
+            return
         if self._drag is not None:
             point = self._model_point(event.position().toPoint())
             d = point - self._drag
@@ -143,13 +215,52 @@ class Canvas(QGraphicsView):
         super().mouseMoveEvent(event)
 
     def mouseReleaseEvent(self, event):
+        if self._vertex is not None:
+            self._vertex = None
+            self.model.end_merge()
+            return
         if self._drag is not None:
             self._drag = None
             self.model.end_merge()  # one undo step per drag
             return
         super().mouseReleaseEvent(event)
 
+    def mouseDoubleClickEvent(self, event):
+        """Double-click on an edge of the selected shape inserts a vertex there."""
+        point = self._model_point(event.position().toPoint())
+        ring = self.model.placed(self.selected)
+        if ring is None or self.drawing:
+            return super().mouseDoubleClickEvent(event)
+        a, b = ring, np.roll(ring, -1, axis=0)
+        d = b - a
+        s = np.clip(((point - a) * d).sum(axis=1) / np.maximum((d * d).sum(axis=1), 1e-300), 0, 1)
+        dist = np.hypot(*(a + s[:, None] * d - point).T)
+        i = int(np.argmin(dist))
+        if dist[i] <= 3 * self._handle():
+            self.model.set_shape(self.selected, np.insert(ring, i + 1, a[i] + s[i] * d[i], axis=0))
+
+    def delete_vertex_near(self, point):
+        """Delete the vertex of a shape near ``point`` (a shape keeps at least 3)."""
+        hit = self._nearest_vertex(np.asarray(point, dtype=float))
+        if hit is not None:
+            role, i = hit
+            ring = self.model.placed(role)
+            if len(ring) > 3:
+                self.model.set_shape(role, np.delete(ring, i, axis=0))
+
     def keyPressEvent(self, event):
+        if self.drawing:
+            if event.key() in (Qt.Key_Return, Qt.Key_Enter):
+                self._finish_drawing()
+            elif event.key() == Qt.Key_Escape:
+                self.drawing, self._points = None, []
+                self.unsetCursor()
+                self.redraw()
+            return
+        if event.key() in (Qt.Key_Delete, Qt.Key_Backspace):
+            pos = self.mapFromGlobal(self.cursor().pos())
+            self.delete_vertex_near(self._model_point(pos))
+            return
         m, role = self.model, self.selected
         if m.placed(role) is None:
             return super().keyPressEvent(event)

@@ -159,8 +159,12 @@ class EditorModel:
         return bool(self._redo)
 
     # -- shapes ----------------------------------------------------------------------
-    def set_shape(self, role: str, ring):
-        """Put an outline in a role (replacing the old one, placement reset)."""
+    def set_shape(self, role: str, ring, merge: bool = False):
+        """Put an outline in a role (replacing the old one, placement reset).
+
+        Vertex edits bake the placement in: the edited outline, as drawn,
+        becomes the new outline. ``merge`` joins a vertex drag into one step.
+        """
         if role not in ROLES:
             raise ValueError(f"role: expected one of {ROLES}, got {role!r}")
         new = np.array(ring, dtype=np.float64)
@@ -180,7 +184,7 @@ class EditorModel:
                 else:
                     d[role] = v
 
-        self._apply("shapes", do, undo)
+        self._apply("shapes", do, undo, merge_key=("shape", role) if merge else None)
 
     def outline(self, role: str):
         """The outline as stored (before placement), or None."""

@@ -118,3 +118,58 @@ def test_headless_command(tmp_path, qapp):
     bad = tmp_path / "bad.growmorph.json"
     bad.write_text("{")
     assert main([str(bad), "--screenshot", str(tmp_path / "x.png")]) == 1
+
+
+def test_drawing_a_polygon_by_clicks(window, qtbot):
+    canvas = window.canvas
+    canvas.start_drawing("source")
+    for x, y in ((0, 0), (3, 0), (3, 3), (0, 3)):
+        QTest.mouseClick(canvas.viewport(), Qt.LeftButton, Qt.NoModifier,
+                         _view_point(canvas, x, y))
+    QTest.keyClick(canvas, Qt.Key_Return)
+    ring = window.model.outline("source")
+    assert len(ring) == 4
+    np.testing.assert_allclose(ring.min(axis=0), [0, 0], atol=0.1)
+    np.testing.assert_allclose(ring.max(axis=0), [3, 3], atol=0.1)
+    window.model.undo()
+    assert len(window.model.outline("source")) == 4 and window.model.outline("source").max() == 4
+
+
+def test_self_intersecting_drawing_is_flagged_not_fatal(window, qtbot):
+    canvas = window.canvas
+    canvas.start_drawing("target")
+    for x, y in ((1, 1), (5, 5), (5, 1), (1, 5)):  # a bow tie
+        QTest.mouseClick(canvas.viewport(), Qt.LeftButton, Qt.NoModifier,
+                         _view_point(canvas, x, y))
+    QTest.keyClick(canvas, Qt.Key_Enter)
+    assert window.model.morph is None
+    assert "not simple" in window.banner.text() or "zero area" in window.banner.text()
+
+
+def test_alt_drag_moves_a_vertex_and_double_click_inserts_one(window, qtbot):
+    canvas = window.canvas
+    start = _view_point(canvas, 6.0, 6.0)  # the target's corner
+    QTest.mousePress(canvas.viewport(), Qt.LeftButton, Qt.AltModifier, start)
+    QTest.mouseMove(canvas.viewport(), start + QPoint(20, 0))
+    QTest.mouseRelease(canvas.viewport(), Qt.LeftButton, Qt.AltModifier, start + QPoint(20, 0))
+    ring = window.model.outline("target")
+    assert ring[:, 0].max() > 6.2 and len(ring) == 4
+    window.model.undo()
+    assert window.model.outline("target")[:, 0].max() == 6.0
+    n = len(window.model.outline("target"))
+    QTest.mouseDClick(canvas.viewport(), Qt.LeftButton, Qt.NoModifier,
+                      _view_point(canvas, 4.0, 2.0))  # on the target's bottom edge
+    assert len(window.model.outline("target")) == n + 1
+    canvas.delete_vertex_near((4.0, 2.0))
+    assert len(window.model.outline("target")) == n
+
+
+def test_glyph_import_and_autosave(window, tmp_path, monkeypatch):
+    monkeypatch.setenv("GROWMORPH_EDITOR_HOME", str(tmp_path))
+    assert window.import_glyph("target", "S") is None  # set_shape returns nothing
+    assert len(window.model.outline("target")) > 20
+    window.write_autosave()
+    from gui.app import autosave_path
+    back = EditorModel.load(autosave_path())
+    np.testing.assert_array_equal(back.outline("target"), window.model.outline("target"))
+    assert window.model.dirty  # a recovery copy does not count as saving
