@@ -190,6 +190,9 @@ class MainWindow(QMainWindow):
         self.model.set_option(name, box.currentData())
 
     def _part_row(self, row):
+        if self.canvas.highlight != (row if row >= 0 else None):
+            self.canvas.highlight = row if row >= 0 else None
+            self.canvas.redraw()
         self.part_method.blockSignals(True)
         self.part_method.setEnabled(row >= 0)
         current = self.model.part_methods.get(row) if row >= 0 else None

@@ -43,6 +43,7 @@ class Canvas(QGraphicsView):
         self.drawing = None  # role being drawn, with its clicked points
         self._points = []
         self._vertex = None  # (role, index) of a vertex being dragged
+        self.highlight = None  # id of the part selected in the panel
         model.subscribe(self._on_model)
         self.redraw()
 
@@ -76,6 +77,10 @@ class Canvas(QGraphicsView):
                 colour.setAlpha(90)
                 scene.addPolygon(_polygon(part.ring), QPen(Qt.NoPen), QBrush(colour))
             scene.addPolygon(_polygon(dec.core), QPen(Qt.NoPen), QBrush(QColor(COLOURS["core"])))
+            if self.highlight is not None and 0 <= self.highlight < len(dec.parts):
+                pen = QPen(QColor(COLOURS[dec.parts[self.highlight].kind]).darker(150), 3)
+                pen.setCosmetic(True)
+                scene.addPolygon(_polygon(dec.parts[self.highlight].ring), pen)
         for role in ("source", "target"):
             ring = m.placed(role)
             if ring is None:

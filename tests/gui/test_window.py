@@ -43,6 +43,7 @@ def test_widgets_to_model(window):
     box.setCurrentIndex(box.findData("sequential"))
     assert window.model.options["schedule"] == "sequential"
     window.parts.setCurrentRow(0)
+    assert window.canvas.highlight == 0  # the selected part is outlined on the canvas
     window.part_method.setCurrentIndex(window.part_method.findData("projection-2"))
     assert window.model.part_methods == {0: "projection-2"}
     assert window.model.morph.meta["part_methods"][0] == "projection-2"
