@@ -96,11 +96,15 @@ class MainWindow(QMainWindow):
         self.play.toggled.connect(self._toggle_play)
         self.timer = QTimer(self)
         self.timer.setInterval(30)
+        self.speed = QComboBox()
+        for label, v in (("0.5x", 0.5), ("1x", 1.0), ("2x", 2.0)):
+            self.speed.addItem(label, v)
+        self.speed.setCurrentIndex(1)
         self.timer.timeout.connect(self._tick)
         self.time_label = QLabel()
         self.crossings = QLabel()
         timeline = QHBoxLayout()
-        for w in (self.play, self.slider, self.time_label, self.crossings):
+        for w in (self.play, self.speed, self.slider, self.time_label, self.crossings):
             timeline.addWidget(w)
 
         left = QVBoxLayout()
@@ -216,7 +220,7 @@ class MainWindow(QMainWindow):
         (self.timer.start if on else self.timer.stop)()
 
     def _tick(self):
-        t = self.model.time + 0.01
+        t = self.model.time + 0.01 * self.speed.currentData()  # 1x: 3 s for the whole morph
         self.model.set_time(0.0 if t > 1.0 else t)
 
     # -- files -------------------------------------------------------------------------
@@ -262,8 +266,7 @@ class MainWindow(QMainWindow):
         self.recent_menu.clear()
         for path in QSettings("growmorph", "editor").value("recent", [], type=list):
             a = QAction(path, self)
-            a.triggered.connect(lambda _=False, p=path: self.statusBar().showMessage(
-                f"open it with: growmorph-editor {p}"))
+            a.triggered.connect(lambda _=False, p=path: self.open_project(p))
             self.recent_menu.addAction(a)
 
     def _remember(self, path):
@@ -298,10 +301,19 @@ class MainWindow(QMainWindow):
         path, _ = QFileDialog.getOpenFileName(self, "Open project", "",
                                               "growmorph project (*.growmorph.json)")
         if path:
-            model = self._guard(EditorModel.load, path)
-            if model is not None:
-                QMessageBox.information(self, "growmorph", "Open the project with "
-                                        f"growmorph-editor {path}")
+            self.open_project(path)
+
+    def open_project(self, path) -> bool:
+        """Load a project into this window; a broken file leaves the work as it was."""
+        try:
+            self.model.open(path)
+        except (GrowmorphError, OSError) as err:
+            self.statusBar().showMessage(str(err))
+            self.banner.setText(str(err))
+            return False
+        self.path = path
+        self._remember(path)
+        return True
 
     def save(self, path=None):
         path = path or self.path

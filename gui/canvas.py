@@ -34,6 +34,7 @@ class Canvas(QGraphicsView):
         self.setRenderHint(QPainter.Antialiasing)
         self.setBackgroundBrush(QColor("white"))
         self.setFocusPolicy(Qt.StrongFocus)
+        self.setDragMode(QGraphicsView.NoDrag)
         self.selected = "target"
         self._drag = None
         self._fitted = False
@@ -143,6 +144,12 @@ class Canvas(QGraphicsView):
                                          rect.width() * 0.1, rect.height() * 0.1),
                            Qt.KeepAspectRatio)
             self._fitted = True
+
+    def wheelEvent(self, event):
+        """Zoom about the cursor; the view keeps the zoom until the next resize."""
+        factor = 1.15 if event.angleDelta().y() > 0 else 1 / 1.15
+        self.setTransformationAnchor(QGraphicsView.AnchorUnderMouse)
+        self.scale(factor, factor)
 
     def resizeEvent(self, event):
         super().resizeEvent(event)

@@ -31,8 +31,9 @@ OPTION_CHOICES = {
     "timing": ("steps", "arc"),
     "interpolation": ("linear", "cubic"),
     "projection_steps": (1, 2),
+    "resample": (None, "auto"),
 }
-GROWTH_OPTIONS = ("schedule", "timing", "interpolation", "projection_steps")
+GROWTH_OPTIONS = ("schedule", "timing", "interpolation", "projection_steps", "resample")
 GROWTH_METHODS = ("perimeter", "half-line", "projection", "auto")
 PART_METHODS = ("perimeter", "half-line", "projection", "projection-2")
 
@@ -77,7 +78,7 @@ class _State:
     placements: dict = field(default_factory=dict)  # role -> Placement
     options: dict = field(default_factory=lambda: {
         "method": "perimeter", "schedule": "simultaneous", "timing": "steps",
-        "interpolation": "linear", "projection_steps": 1})
+        "interpolation": "linear", "projection_steps": 1, "resample": None})
     part_methods: dict = field(default_factory=dict)  # part id -> method
     time: float = 0.0
 
@@ -362,6 +363,16 @@ class EditorModel:
             raise
         self.dirty = False
         return path
+
+    def open(self, path):
+        """Replace the whole state by a project file's (not undoable; the history is cleared)."""
+        other = type(self).load(path)
+        self._state = other._state
+        self._undo.clear()
+        self._redo.clear()
+        self._cache = None
+        self.dirty = False
+        self._notify("all")
 
     @classmethod
     def load(cls, path) -> "EditorModel":

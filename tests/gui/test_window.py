@@ -174,3 +174,29 @@ def test_glyph_import_and_autosave(window, tmp_path, monkeypatch):
     back = EditorModel.load(autosave_path())
     np.testing.assert_array_equal(back.outline("target"), window.model.outline("target"))
     assert window.model.dirty  # a recovery copy does not count as saving
+
+
+def test_open_project_replaces_the_state_and_refuses_broken_files(window, tmp_path):
+    other = EditorModel()
+    other.set_shape("source", square(s=1))
+    other.set_shape("target", square(0.5, 0.5, 1))
+    other.set_option("method", "projection")
+    path = other.save(tmp_path / "o.growmorph.json")
+    assert window.open_project(path)
+    assert window.combos["method"].currentData() == "projection"
+    assert window.model.outline("source").max() == 1 and not window.model.can_undo
+    bad = tmp_path / "bad.growmorph.json"
+    bad.write_text("{")
+    assert not window.open_project(bad)
+    assert "cannot read the project" in window.banner.text()
+    assert window.model.outline("source").max() == 1  # nothing lost
+
+
+def test_resample_option_and_play_speed(window, qtbot):
+    box = window.combos["resample"]
+    box.setCurrentIndex(box.findData("auto"))
+    assert window.model.options["resample"] == "auto" and window.model.morph is not None
+    window.speed.setCurrentIndex(window.speed.findData(2.0))
+    window.model.set_time(0.0)
+    window._tick()
+    assert window.model.time == pytest.approx(0.02)
