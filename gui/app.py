@@ -24,6 +24,7 @@ from PySide6.QtWidgets import (
     QListWidget,
     QMainWindow,
     QMessageBox,
+    QProgressDialog,
     QPushButton,
     QSlider,
     QVBoxLayout,
@@ -43,6 +44,10 @@ def autosave_path() -> Path:
     """Where the editor keeps its recovery copy between saves."""
     base = os.environ.get("GROWMORPH_EDITOR_HOME") or Path(tempfile.gettempdir()) / "growmorph"
     return Path(base) / "autosave.growmorph.json"
+
+
+class _Cancelled(Exception):
+    """The user cancelled an export."""
 
 
 class MainWindow(QMainWindow):
@@ -337,7 +342,24 @@ class MainWindow(QMainWindow):
             return None
         if kind == "svg":
             return self._guard(write_text, animated_svg(m, frames=frames), path)
-        return self._guard(lambda: write_gif(m, path, frames=frames, progress=False))
+        dialog = QProgressDialog("Rendering the GIF...", "Cancel", 0, frames, self)
+        dialog.setWindowModality(Qt.WindowModal)
+        dialog.setMinimumDuration(300)
+
+        def step(done, total):
+            dialog.setValue(done)
+            QApplication.processEvents()
+            if dialog.wasCanceled():
+                raise _Cancelled
+
+        try:
+            return self._guard(lambda: write_gif(m, path, frames=frames, progress=False,
+                                                 on_frame=step))
+        except _Cancelled:
+            self.statusBar().showMessage("export cancelled; nothing was written")
+            return None
+        finally:
+            dialog.close()
 
     def export_dialog(self, kind):
         path, _ = QFileDialog.getSaveFileName(self, f"Export {kind.upper()}", f"morph.{kind}")

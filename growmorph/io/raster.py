@@ -22,7 +22,7 @@ def _rgb(colour):
 
 def render_frames(morph, frames=60, size: int = 400, fill="#3a7bd5", stroke="#1d3d6b",
                   background="white", antialias: bool = True, supersample: int = 3,
-                  progress=None):
+                  progress=None, on_frame=None):
     """Draw frames of ``morph`` as RGB Pillow images of ``size`` x ``size`` pixels.
 
     Parameters
@@ -31,6 +31,9 @@ def render_frames(morph, frames=60, size: int = 400, fill="#3a7bd5", stroke="#1d
         A number of frames at ``linspace(0, 1, n)`` or the times.
     progress : bool, optional
         Show a progress bar (default: when stderr is a terminal).
+    on_frame : callable, optional
+        Called as ``on_frame(done, total)`` after each frame; a GUI can show
+        progress with it, and cancel by raising an exception from it.
     """
     from PIL import Image, ImageDraw
 
@@ -49,13 +52,16 @@ def render_frames(morph, frames=60, size: int = 400, fill="#3a7bd5", stroke="#1d
                 img = img.reduce(k)  # box filter: each pixel averages k x k samples
             images.append(img)
             bar.update()
+            if on_frame is not None:
+                on_frame(len(images), len(f))
     return images
 
 
 def write_gif(morph, path, frames: int = 60, fps: float | None = None,
               duration: float = 2.0, size: int = 400, fill="#3a7bd5", stroke="#1d3d6b",
               background="white", loop: bool = True, antialias: bool = True,
-              colours: int = 64, pingpong: bool = False, progress=None) -> Path:
+              colours: int = 64, pingpong: bool = False, progress=None,
+              on_frame=None) -> Path:
     """Write an animated GIF of ``morph``.
 
     Parameters
@@ -72,13 +78,15 @@ def write_gif(morph, path, frames: int = 60, fps: float | None = None,
         Palette size (2..256).
     pingpong : bool
         Play forward then backward.
+    on_frame : callable, optional
+        See :func:`render_frames`; nothing is written if it raises.
     """
     if frames < 2:
         raise ValueError("frames: a GIF needs at least 2 frames")
     if not 2 <= colours <= 256:
         raise ValueError(f"colours: expected 2..256, got {colours}")
     images = render_frames(morph, frames, size, fill, stroke, background, antialias,
-                           progress=progress)
+                           progress=progress, on_frame=on_frame)
     if pingpong:
         images = images + images[-2:0:-1]
     rate = fps if fps else frames / duration

@@ -200,3 +200,12 @@ def test_resample_option_and_play_speed(window, qtbot):
     window.model.set_time(0.0)
     window._tick()
     assert window.model.time == pytest.approx(0.02)
+
+
+def test_gif_export_can_be_cancelled(window, tmp_path, monkeypatch):
+    from PySide6.QtWidgets import QProgressDialog
+
+    monkeypatch.setattr(QProgressDialog, "wasCanceled", lambda self: True)
+    assert window.export("gif", tmp_path / "c.gif", frames=6) is None
+    assert not (tmp_path / "c.gif").exists()
+    assert "cancelled" in window.statusBar().currentMessage()
