@@ -34,6 +34,7 @@ from PySide6.QtWidgets import (
 from growmorph.errors import GrowmorphError
 
 from .canvas import Canvas
+from .compare import CompareView
 from .model import OPTION_CHOICES, PART_METHODS, EditorModel
 
 SLIDER_STEPS = 1000
@@ -112,8 +113,13 @@ class MainWindow(QMainWindow):
         for w in (self.play, self.speed, self.slider, self.time_label, self.crossings):
             timeline.addWidget(w)
 
+        self.compare = CompareView(self.model)
+        self.compare.hide()
+        views = QHBoxLayout()
+        views.addWidget(self.canvas, 1)
+        views.addWidget(self.compare, 1)
         left = QVBoxLayout()
-        left.addWidget(self.canvas, 1)
+        left.addLayout(views, 1)
         left.addLayout(timeline)
         root = QHBoxLayout()
         root.addLayout(left, 1)
@@ -160,6 +166,9 @@ class MainWindow(QMainWindow):
         action(e, "Redo", self.model.redo, QKeySequence.Redo)
         action(e, "Draw source", lambda: self.canvas.start_drawing("source"))
         action(e, "Draw target", lambda: self.canvas.start_drawing("target"))
+        v = self.menuBar().addMenu("&View")
+        self.compare_action = action(v, "Compare side by side", self.toggle_compare)
+        self.compare_action.setCheckable(True)
 
     # -- model -> widgets ----------------------------------------------------------------
     def _on_model(self, what):
@@ -215,6 +224,14 @@ class MainWindow(QMainWindow):
         row = self.parts.currentRow()
         if row >= 0:
             self.model.set_part_method(row, self.part_method.currentData())
+
+    def toggle_compare(self, on: bool):
+        """Show or hide the same pair morphed by a second method, beside the canvas."""
+        on = bool(on)
+        self.compare.setVisible(on)
+        self.compare_action.setChecked(on)
+        if on:
+            self.compare.redraw()
 
     def _set_onion(self, on):
         self.canvas.onion = 2 if on else 0

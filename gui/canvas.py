@@ -82,6 +82,10 @@ class Canvas(QGraphicsView):
                 pen = QPen(QColor(COLOURS[dec.parts[self.highlight].kind]).darker(150), 3)
                 pen.setCosmetic(True)
                 scene.addPolygon(_polygon(dec.parts[self.highlight].ring), pen)
+        if frame is not None:  # the frame's outline on top, so it reads over the parts
+            pen = QPen(QColor("#0b2a55"), 1.5)
+            pen.setCosmetic(True)
+            scene.addPolygon(_polygon(frame), pen)
         for role in ("source", "target"):
             ring = m.placed(role)
             if ring is None:

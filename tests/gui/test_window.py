@@ -209,3 +209,16 @@ def test_gif_export_can_be_cancelled(window, tmp_path, monkeypatch):
     assert window.export("gif", tmp_path / "c.gif", frames=6) is None
     assert not (tmp_path / "c.gif").exists()
     assert "cancelled" in window.statusBar().currentMessage()
+
+
+def test_side_by_side_follows_time_and_its_own_method(window):
+    window.toggle_compare(True)
+    cmp = window.compare
+    assert cmp.isVisible() and cmp.morph.method == "linear"
+    cmp.method.setCurrentIndex(cmp.method.findData("edge-angle"))
+    assert cmp.morph.method == "edge-angle"
+    window.model.move("target", 0.5, 0.0)
+    np.testing.assert_allclose(cmp.morph.at(1.0).mean(axis=0),
+                               window.model.placed("target").mean(axis=0), atol=1e-9)
+    window.toggle_compare(False)
+    assert not cmp.isVisible()
