@@ -16,6 +16,17 @@ DEV_PAIRS = Path(os.environ.get("GROWMORPH_DEV_PAIRS",
                                 REPO.parent / "shared" / "corpus" / "dev_pairs.json"))
 
 
+def imports_qt(module: str) -> bool:
+    """Whether importing ``module`` in a fresh interpreter loads a Qt binding."""
+    import subprocess
+    import sys
+
+    code = (f"import sys, {module}; "
+            "print(any(m.startswith(('PySide6', 'PyQt')) for m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    return out.stdout.strip() == "True"
+
+
 def region(ring):
     """The filled region of a (possibly weakly simple) ring; spikes of zero width drop out."""
     poly = Polygon(ring)

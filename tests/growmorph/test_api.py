@@ -1,13 +1,10 @@
-import subprocess
-import sys
-
 import numpy as np
 import pytest
 
 import growmorph
 from growmorph import InvalidOptionError
 
-from ..conftest import square
+from ..conftest import imports_qt, square
 
 
 def test_all_is_sorted_and_importable():
@@ -17,10 +14,7 @@ def test_all_is_sorted_and_importable():
 
 
 def test_library_imports_without_qt():
-    code = ("import sys, growmorph; "
-            "print(any(m.startswith(('PySide6', 'PyQt')) for m in sys.modules))")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "False"
+    assert not imports_qt("growmorph")
 
 
 def test_unknown_method_lists_the_known_ones():

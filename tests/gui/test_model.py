@@ -1,15 +1,12 @@
 """The editor model, without Qt."""
 
-import subprocess
-import sys
-
 import numpy as np
 import pytest
 
 from growmorph import NoOverlapError
 from gui.model import EditorModel, Placement, ProjectError
 
-from ..conftest import square, star
+from ..conftest import imports_qt, square, star
 
 
 def loaded():
@@ -20,10 +17,8 @@ def loaded():
 
 
 def test_model_imports_no_qt():
-    code = ("import sys, gui.model; "
-            "print(any(k.startswith(('PySide6', 'PyQt')) for k in sys.modules))")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "False"
+    assert not imports_qt("gui.model")
+    assert imports_qt("gui.app")  # the check can fail
 
 
 def test_morph_follows_the_state():
