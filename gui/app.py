@@ -159,6 +159,7 @@ class MainWindow(QMainWindow):
         action(f, "Save project", self.save, QKeySequence.Save)
         action(f, "Export animated SVG...", lambda: self.export_dialog("svg"))
         action(f, "Export GIF...", lambda: self.export_dialog("gif"))
+        action(f, "Export PNG frames...", lambda: self.export_dialog("png"))
         self.recent_menu = f.addMenu("Recent projects")
         self._fill_recent()
         e = self.menuBar().addMenu("&Edit")
@@ -359,6 +360,10 @@ class MainWindow(QMainWindow):
             return None
         if kind == "svg":
             return self._guard(write_text, animated_svg(m, frames=frames), path)
+        if kind == "png":
+            from growmorph.io.raster import filmstrip_png
+
+            return self._guard(filmstrip_png, m, path, min(frames, 9))
         dialog = QProgressDialog("Rendering the GIF...", "Cancel", 0, frames, self)
         dialog.setWindowModality(Qt.WindowModal)
         dialog.setMinimumDuration(300)

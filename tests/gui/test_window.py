@@ -94,6 +94,8 @@ def test_export_writes_files(window, tmp_path):
     assert "<animate" in (tmp_path / "m.svg").read_text()
     window.export("gif", tmp_path / "m.gif", frames=4)
     assert (tmp_path / "m.gif").stat().st_size > 0
+    assert window.export("png", tmp_path / "m.png", frames=5)
+    assert (tmp_path / "m.png").stat().st_size > 0
 
 
 def test_screenshot_shows_the_core_where_the_core_is(window, tmp_path):
