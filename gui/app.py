@@ -47,6 +47,32 @@ def autosave_path() -> Path:
     return Path(base) / "autosave.growmorph.json"
 
 
+class CrossingStrip(QWidget):
+    """A thin strip above the timeline: red where a frame of the morph has a crossing."""
+
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self.flags = []
+        self.setFixedHeight(6)
+
+    def set_flags(self, flags):
+        self.flags = [bool(f) for f in flags]
+        self.update()
+
+    def paintEvent(self, event):
+        from PySide6.QtGui import QColor, QPainter
+
+        if not self.flags:
+            return
+        painter = QPainter(self)
+        w, n = self.width(), len(self.flags)
+        for k, flag in enumerate(self.flags):
+            if flag:
+                x0, x1 = int(w * (k - 0.5) / (n - 1)), int(w * (k + 0.5) / (n - 1))
+                painter.fillRect(max(x0, 0), 0, max(x1 - x0, 1), self.height(), QColor("#d62728"))
+        painter.end()
+
+
 class _Cancelled(Exception):
     """The user cancelled an export."""
 
@@ -118,8 +144,10 @@ class MainWindow(QMainWindow):
         views = QHBoxLayout()
         views.addWidget(self.canvas, 1)
         views.addWidget(self.compare, 1)
+        self.strip = CrossingStrip()
         left = QVBoxLayout()
         left.addLayout(views, 1)
+        left.addWidget(self.strip)
         left.addLayout(timeline)
         root = QHBoxLayout()
         root.addLayout(left, 1)
@@ -186,7 +214,9 @@ class MainWindow(QMainWindow):
             self._refresh_parts()
             err = m.error
             self.banner.setText("" if err is None else str(err))
-            n = int((m.crossing_frames() > 0).sum()) if m.morph is not None else 0
+            flags = m.crossing_frames() > 0
+            self.strip.set_flags(flags if m.morph is not None else [])
+            n = int(flags.sum()) if m.morph is not None else 0
             self.crossings.setText(f"{n} of 19 frames cross" if m.morph is not None else "")
             self.statusBar().showMessage(
                 "ready" if m.morph is not None else (str(err) if err else "import two shapes"))

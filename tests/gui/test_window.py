@@ -224,3 +224,14 @@ def test_side_by_side_follows_time_and_its_own_method(window):
                                window.model.placed("target").mean(axis=0), atol=1e-9)
     window.toggle_compare(False)
     assert not cmp.isVisible()
+
+
+def test_crossing_frames_are_marked_on_the_timeline(window):
+    from ..conftest import circle, star
+
+    window.model.set_shape("source", circle(30))
+    window.model.set_shape("target", star(7, 0.4, 1.8, 0.3))
+    window.model.set_option("method", "projection")
+    flags = window.model.crossing_frames() > 0
+    assert window.strip.flags == flags.tolist() and len(window.strip.flags) == 21
+    window.strip.repaint()  # paints without error
