@@ -98,3 +98,17 @@ def test_morph_with_a_baseline(tmp_path, method):
     res = run("morph", EXAMPLES / "horns-source.svg", EXAMPLES / "horns-target.svg",
               "-o", tmp_path / "m.svg", "--method", method, "--frames", "5")
     assert res.returncode == 0, res.stderr
+
+
+def test_align_places_the_target_on_the_source():
+    import numpy as np
+
+    from growmorph.cli import align
+
+    src = np.array([[0, 0], [4, 0], [4, 2], [0, 2]], float)
+    tgt = np.array([[10, 10], [11, 10], [11, 14], [10, 14]], float)
+    centre = align(src, tgt, "centre")
+    np.testing.assert_allclose(centre.mean(axis=0), [2, 1])
+    box = align(src, tgt, "bbox")
+    np.testing.assert_allclose([box.min(axis=0), box.max(axis=0)], [[1.5, -1], [2.5, 3]])
+    assert align(src, tgt, "none") is tgt
