@@ -12,7 +12,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import shapely
-from shapely.geometry import MultiLineString
 
 from .geometry import ring_polygon
 
@@ -90,10 +89,10 @@ def arrange(ring_a, ring_b) -> Arrangement:
     ring_a, ring_b : (N, 2) float64
         Normalised rings (see :func:`growmorph.geometry.as_ring`).
     """
-    closed = [np.vstack([r, r[:1]]) for r in (ring_a, ring_b)]
-    noded = shapely.node(MultiLineString(closed))
+    noded = shapely.node(shapely.multilinestrings([shapely.linearrings(ring_a),
+                                                   shapely.linearrings(ring_b)]))
     # Shells counter-clockwise, holes clockwise: every face on the left of its half-edges.
-    faces = shapely.orient_polygons(shapely.get_parts(shapely.polygonize(shapely.get_parts(noded))))
+    faces = shapely.orient_polygons(shapely.get_parts(shapely.polygonize([noded])))
     n_holes = shapely.get_num_interior_rings(faces)
     rings = shapely.get_rings(faces)  # per face: shell, then its holes
     sizes = shapely.get_num_coordinates(rings)
