@@ -2,7 +2,8 @@
 
 Scene coordinates are y-down, so every point is drawn at ``(x, -y)``. The
 canvas observes the model and redraws; dragging a shape with the mouse
-moves it through the model (one undo step per drag), and so does the
+moves it through the model (one undo step per drag), its corner handle
+scales it and the round handle above it rotates it, and so does the
 keyboard (arrows move, ``+``/``-`` scale, ``[``/``]`` rotate the selected
 shape). Clicking a part selects it, so the panel can set its method.
 """
@@ -10,7 +11,7 @@ shape). Clicking a part selects it, so the panel can set its method.
 import numpy as np
 from PySide6.QtCore import QPointF, Qt, Signal
 from PySide6.QtGui import QBrush, QColor, QPainter, QPainterPath, QPen, QPolygonF
-from PySide6.QtWidgets import QGraphicsScene, QGraphicsView
+from PySide6.QtWidgets import QGraphicsItem, QGraphicsScene, QGraphicsView
 
 from growmorph.io.svg_out import COLOURS
 
@@ -45,6 +46,7 @@ class Canvas(QGraphicsView):
         self._points = []
         self._vertex = None  # (role, index) of a vertex being dragged
         self.highlight = None  # id of the part selected in the panel
+        self._handle_drag = None  # (kind, centre, start point, placement) while dragging a handle
         model.subscribe(self._on_model)
         self.redraw()
 
@@ -97,6 +99,14 @@ class Canvas(QGraphicsView):
             if m.error is not None and role == self.selected:
                 pen.setColor(QColor("red"))
             scene.addPolygon(_polygon(ring), pen)
+        handles = self.handles()
+        if handles is not None:
+            pen = QPen(QColor("#333333"), 1)
+            pen.setCosmetic(True)
+            for kind, add in (("scale", scene.addRect), ("rotate", scene.addEllipse)):
+                item = add(-5, -5, 10, 10, pen, QBrush(QColor("white")))  # pixels, any zoom
+                item.setFlag(QGraphicsItem.ItemIgnoresTransformations)
+                item.setPos(float(handles[kind][0]), float(-handles[kind][1]))
         if self.drawing and self._points:
             pen = QPen(QColor("#d62728"), 1.5)
             pen.setCosmetic(True)
@@ -108,6 +118,17 @@ class Canvas(QGraphicsView):
                                  2 * self._handle(), pen)
         if not self._fitted and (m.ready or m.placed("source") is not None):
             self.fit()
+
+    def handles(self):
+        """Model points of the selected shape's handles: scale (corner) and rotate (above)."""
+        ring = self.model.placed(self.selected)
+        if ring is None or self.drawing:
+            return None
+        lo, hi = ring.min(axis=0), ring.max(axis=0)
+        gap = 0.12 * float((hi - lo).max())
+        return {"scale": np.array([hi[0], lo[1]]),
+                "rotate": np.array([(lo[0] + hi[0]) / 2, hi[1] + gap]),
+                "centre": ring.mean(axis=0)}
 
     def _handle(self) -> float:
         """Half the size of a vertex handle, in scene units (about 4 pixels)."""
@@ -196,6 +217,13 @@ class Canvas(QGraphicsView):
                 pts.append(point)
                 self.redraw()
             return
+        handles = self.handles()
+        if event.button() == Qt.LeftButton and handles is not None:
+            for kind in ("scale", "rotate"):
+                if np.hypot(*(point - handles[kind])) <= 2.5 * self._handle():
+                    p = self.model.placement(self.selected)
+                    self._handle_drag = (kind, handles["centre"], point, p)
+                    return
         if event.button() == Qt.LeftButton and event.modifiers() & Qt.AltModifier:
             hit = self._nearest_vertex(point)
             if hit is not None:  # alt-drag a vertex
@@ -216,6 +244,17 @@ class Canvas(QGraphicsView):
         super().mousePressEvent(event)
 
     def mouseMoveEvent(self, event):
+        if self._handle_drag is not None:
+            kind, centre, start, p = self._handle_drag
+            point = self._model_point(event.position().toPoint())
+            a, b = start - centre, point - centre
+            if kind == "scale":
+                k = np.hypot(*b) / max(np.hypot(*a), 1e-300)
+                self.model.place(self.selected, merge=True, scale=max(p.scale * k, 1e-6))
+            else:
+                turn = np.arctan2(b[1], b[0]) - np.arctan2(a[1], a[0])
+                self.model.place(self.selected, merge=True, angle=p.angle + float(turn))
+            return
         if self._vertex is not None:
             role, i = self._vertex
             ring = self.model.placed(role).copy()
@@ -231,6 +270,10 @@ class Canvas(QGraphicsView):
         super().mouseMoveEvent(event)
 
     def mouseReleaseEvent(self, event):
+        if self._handle_drag is not None:
+            self._handle_drag = None
+            self.model.end_merge()
+            return
         if self._vertex is not None:
             self._vertex = None
             self.model.end_merge()

@@ -235,3 +235,22 @@ def test_crossing_frames_are_marked_on_the_timeline(window):
     flags = window.model.crossing_frames() > 0
     assert window.strip.flags == flags.tolist() and len(window.strip.flags) == 21
     window.strip.repaint()  # paints without error
+
+
+def test_handles_scale_and_rotate_the_selected_shape(window):
+    canvas = window.canvas
+    h = canvas.handles()
+    start = _view_point(canvas, *h["scale"])
+    QTest.mousePress(canvas.viewport(), Qt.LeftButton, Qt.NoModifier, start)
+    QTest.mouseMove(canvas.viewport(), start + QPoint(30, 30))
+    QTest.mouseRelease(canvas.viewport(), Qt.LeftButton, Qt.NoModifier, start + QPoint(30, 30))
+    assert window.model.placement("target").scale > 1.1
+    h = canvas.handles()
+    start = _view_point(canvas, *h["rotate"])
+    QTest.mousePress(canvas.viewport(), Qt.LeftButton, Qt.NoModifier, start)
+    QTest.mouseMove(canvas.viewport(), start + QPoint(-60, 0))
+    QTest.mouseRelease(canvas.viewport(), Qt.LeftButton, Qt.NoModifier, start + QPoint(-60, 0))
+    assert window.model.placement("target").angle > 0.1  # dragged left over the top: ccw
+    window.model.undo()
+    window.model.undo()
+    assert window.model.placement("target").scale == 1.0
