@@ -136,3 +136,31 @@ def test_compare_command(tmp_path, dev_pairs):
     for name in ("results.csv", "summary.md", "crossings.png", "travel.png", "filmstrip.png"):
         assert (out / name).stat().st_size > 0
     assert main(["compare", str(pairs), "--methods", "nope", "--out", str(out)]) == 1
+
+
+def _random_star(rng, n):
+    a = np.sort(rng.uniform(0, 2 * np.pi, n))
+    return np.column_stack([np.cos(a), np.sin(a)]) * rng.uniform(0.4, 1.5, n)[:, None]
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_first_crossing_time_is_never_later_than_sampling_finds(seed):
+    rng = np.random.default_rng(seed)
+    a = _random_star(rng, int(rng.integers(5, 14)))
+    b = _random_star(rng, int(rng.integers(5, 14))) + rng.uniform(-0.3, 0.3, 2)
+    method = ["perimeter", "projection", "linear", "half-line"][seed % 4]
+    try:
+        m = growmorph.morph(a, b, method=method)
+    except growmorph.GrowmorphError:
+        pytest.skip("not a valid pair")
+    ts = np.linspace(0, 1, 801)
+    c = growmorph.crossing_frames(m.frames(ts), inner_only=False)
+    c[0] = c[-1] = 0
+    t = M.first_crossing_time(m)
+    if c.any():
+        assert t is not None and t <= ts[np.flatnonzero(c)[0]] + 1e-12
+    if t is not None:  # just after the reported time the outline does cross
+        assert len(growmorph.geometry._crossing_pairs(
+            m.at(min(t + 1e-7, 1.0)), growmorph.tolerance.scale_of(m.frames(5).reshape(-1, 2))))\
+            or growmorph.crossing_frames(m.frames(np.linspace(t, min(t + 1e-3, 1.0), 50)),
+                                         inner_only=False).any()
