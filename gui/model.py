@@ -292,22 +292,16 @@ class EditorModel:
             kwargs = {}
             if method in GROWTH_METHODS:
                 kwargs = {k: opts[k] for k in GROWTH_OPTIONS}
-                parts = self._state.part_methods
-                if parts:
-                    kwargs["part_methods"] = dict(parts)
             try:
-                morph = growmorph.morph(self.placed("source"), self.placed("target"),
-                                        method=method, **kwargs)
+                source, target = self.placed("source"), self.placed("target")
+                parts = self._state.part_methods
+                if parts and method in GROWTH_METHODS:
+                    # Part ids follow the current overlap: keep the choices whose part exists.
+                    n = len(growmorph.decompose(source, target).parts)
+                    kwargs["part_methods"] = {k: v for k, v in parts.items() if k < n}
+                morph = growmorph.morph(source, target, method=method, **kwargs)
             except GrowmorphError as err:
-                if "part_methods" in kwargs and "no part with id" in str(err):
-                    kwargs.pop("part_methods")  # ids from an older placement
-                    try:
-                        morph = growmorph.morph(self.placed("source"), self.placed("target"),
-                                                method=method, **kwargs)
-                    except GrowmorphError as err2:
-                        error = err2
-                else:
-                    error = err
+                error = err
         self._cache = (morph, error)
         return self._cache
 
