@@ -110,8 +110,7 @@ def test_save_load_round_trip_and_broken_files(tmp_path):
 
 def test_part_methods_of_parts_that_no_longer_exist_are_ignored():
     m = loaded()
-    m.set_part_method(1, "projection")
-    m.move("target", -1.0, -1.0)  # now the target covers the source's corner only... or all
-    m.set_shape("target", square(-1, -1, 4))  # the source inside: one cut part
+    m.set_part_method(1, "projection")  # two parts now
+    m.set_shape("target", square(-1, -1, 4))  # the source inside the target: one (cut) part
     assert m.morph is not None and m.error is None
     assert len(m.decomposition.parts) == 1
