@@ -36,6 +36,9 @@ class Canvas(QGraphicsView):
         self.setBackgroundBrush(QColor("white"))
         self.setFocusPolicy(Qt.StrongFocus)
         self.setDragMode(QGraphicsView.NoDrag)
+        # panning uses the scroll bars' values; the bars themselves stay hidden
+        self.setHorizontalScrollBarPolicy(Qt.ScrollBarAlwaysOff)
+        self.setVerticalScrollBarPolicy(Qt.ScrollBarAlwaysOff)
         self.selected = "target"
         self._drag = None
         self._fitted = False
@@ -47,6 +50,7 @@ class Canvas(QGraphicsView):
         self._vertex = None  # (role, index) of a vertex being dragged
         self.highlight = None  # id of the part selected in the panel
         self._handle_drag = None  # (kind, centre, start point, placement) while dragging a handle
+        self._pan = None  # last mouse position while panning with the middle button
         model.subscribe(self._on_model)
         self.redraw()
 
@@ -116,6 +120,10 @@ class Canvas(QGraphicsView):
             for x, y in pts:
                 scene.addEllipse(x - self._handle(), -y - self._handle(), 2 * self._handle(),
                                  2 * self._handle(), pen)
+        rect = scene.itemsBoundingRect()
+        if rect.isValid():  # room around the drawing, so the view can pan past it
+            w, h = rect.width(), rect.height()
+            scene.setSceneRect(rect.adjusted(-2 * w, -2 * h, 2 * w, 2 * h))
         if not self._fitted and (m.ready or m.placed("source") is not None):
             self.fit()
 
@@ -163,7 +171,7 @@ class Canvas(QGraphicsView):
         return None
 
     def fit(self):
-        rect = self.scene().itemsBoundingRect()
+        rect = self.scene().itemsBoundingRect()  # the drawing, not the panning room
         if rect.isValid() and rect.width() > 0:
             self.fitInView(rect.adjusted(-rect.width() * 0.1, -rect.height() * 0.1,
                                          rect.width() * 0.1, rect.height() * 0.1),
@@ -208,6 +216,9 @@ class Canvas(QGraphicsView):
         return None
 
     def mousePressEvent(self, event):
+        if event.button() == Qt.MiddleButton:  # pan
+            self._pan = event.position().toPoint()
+            return
         point = self._model_point(event.position().toPoint())
         if self.drawing and event.button() == Qt.LeftButton:
             pts = self._points
@@ -244,6 +255,13 @@ class Canvas(QGraphicsView):
         super().mousePressEvent(event)
 
     def mouseMoveEvent(self, event):
+        if self._pan is not None:
+            pos = event.position().toPoint()
+            d = pos - self._pan
+            self._pan = pos
+            self.horizontalScrollBar().setValue(self.horizontalScrollBar().value() - d.x())
+            self.verticalScrollBar().setValue(self.verticalScrollBar().value() - d.y())
+            return
         if self._handle_drag is not None:
             kind, centre, start, p = self._handle_drag
             point = self._model_point(event.position().toPoint())
@@ -270,6 +288,9 @@ class Canvas(QGraphicsView):
         super().mouseMoveEvent(event)
 
     def mouseReleaseEvent(self, event):
+        if self._pan is not None and event.button() == Qt.MiddleButton:
+            self._pan = None
+            return
         if self._handle_drag is not None:
             self._handle_drag = None
             self.model.end_merge()

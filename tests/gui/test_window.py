@@ -254,3 +254,25 @@ def test_handles_scale_and_rotate_the_selected_shape(window):
     window.model.undo()
     window.model.undo()
     assert window.model.placement("target").scale == 1.0
+
+
+def test_wheel_zoom_and_middle_button_pan_change_the_view_not_the_model(window):
+    from PySide6.QtCore import QPointF
+    from PySide6.QtGui import QWheelEvent
+    from PySide6.QtWidgets import QApplication
+
+    canvas = window.canvas
+    before = canvas.transform().m11()
+    centre = QPointF(canvas.viewport().width() / 2, canvas.viewport().height() / 2)
+    wheel = QWheelEvent(centre, canvas.viewport().mapToGlobal(centre), QPoint(0, 0),
+                        QPoint(0, 120), Qt.NoButton, Qt.NoModifier, Qt.NoScrollPhase, False)
+    QApplication.sendEvent(canvas.viewport(), wheel)
+    assert canvas.transform().m11() > before * 1.1
+    placement = window.model.placement("target")
+    h0 = canvas.horizontalScrollBar().value()
+    start = QPoint(50, 50)
+    QTest.mousePress(canvas.viewport(), Qt.MiddleButton, Qt.NoModifier, start)
+    QTest.mouseMove(canvas.viewport(), start + QPoint(-30, 0))
+    QTest.mouseRelease(canvas.viewport(), Qt.MiddleButton, Qt.NoModifier, start + QPoint(-30, 0))
+    assert canvas.horizontalScrollBar().value() != h0
+    assert window.model.placement("target") == placement
