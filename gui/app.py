@@ -36,6 +36,7 @@ from growmorph.errors import GrowmorphError
 from .canvas import Canvas
 from .compare import CompareView
 from .model import OPTION_CHOICES, PART_METHODS, EditorModel
+from .recompute import Recomputer
 
 SLIDER_STEPS = 1000
 AUTOSAVE_MS = 30_000
@@ -85,6 +86,7 @@ class MainWindow(QMainWindow):
         self.model = model or EditorModel()
         self.path = None
         self.setWindowTitle("growmorph editor")
+        self.recompute = Recomputer(self.model, self)  # before the views: they redraw after it
         self.canvas = Canvas(self.model)
         self.canvas.part_clicked.connect(self.select_part)
 
@@ -390,7 +392,7 @@ class MainWindow(QMainWindow):
         from growmorph.io.raster import write_gif
         from growmorph.io.svg_out import animated_svg, write_text
 
-        m = self.model.morph
+        m = self.model.current_morph()  # never a result still being recomputed
         if m is None:
             self.statusBar().showMessage("nothing to export: " + str(self.model.error or ""))
             return None

@@ -12,6 +12,7 @@ import json
 import math
 import os
 import tempfile
+import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -98,6 +99,10 @@ class EditorModel:
         self._undo, self._redo = [], []
         self._observers = []
         self._cache = None
+        self._last = (None, None)  # the latest computed (morph, error), shown while one is pending
+        self.version = 0  # counts edits, so a result computed elsewhere can be matched to its state
+        self.defer = False  # set by the editor while a slow morph is computed off the UI thread
+        self.compute_seconds = 0.0  # how long the last morph took here
         self.dirty = False
 
     # -- observers ---------------------------------------------------------------
@@ -123,6 +128,7 @@ class EditorModel:
 
     def _changed(self, what):
         if what != "time":
+            self.version += 1
             self._cache = None
             self.dirty = True
         self._notify(what)
@@ -282,27 +288,55 @@ class EditorModel:
     def ready(self) -> bool:
         return all(r in self._state.outlines for r in ROLES)
 
-    def _compute(self):
-        if self._cache is not None:
-            return self._cache
-        morph = error = None
-        if self.ready:
-            opts = dict(self._state.options)
-            method = opts.pop("method")
-            kwargs = {}
-            if method in GROWTH_METHODS:
-                kwargs = {k: opts[k] for k in GROWTH_OPTIONS}
+    def job(self):
+        """``(version, compute)``: a snapshot of the inputs and a function that morphs them.
+
+        ``compute()`` touches no model state, so it can run on another thread;
+        hand its result to :meth:`set_result` with the version.
+        """
+        version = self.version
+        if not self.ready:
+            return version, lambda: (None, None)
+        source, target = self.placed("source"), self.placed("target")
+        opts = dict(self._state.options)
+        method = opts.pop("method")
+        kwargs = {k: opts[k] for k in GROWTH_OPTIONS} if method in GROWTH_METHODS else {}
+        parts = dict(self._state.part_methods) if method in GROWTH_METHODS else {}
+
+        def compute():
             try:
-                source, target = self.placed("source"), self.placed("target")
-                parts = self._state.part_methods
-                if parts and method in GROWTH_METHODS:
+                if parts:
                     # Part ids follow the current overlap: keep the choices whose part exists.
                     n = len(growmorph.decompose(source, target).parts)
                     kwargs["part_methods"] = {k: v for k, v in parts.items() if k < n}
-                morph = growmorph.morph(source, target, method=method, **kwargs)
+                return growmorph.morph(source, target, method=method, **kwargs), None
             except GrowmorphError as err:
-                error = err
-        self._cache = (morph, error)
+                return None, err
+
+        return version, compute
+
+    def current_morph(self):
+        """The morph of the current state, computed now if need be (for exports)."""
+        if self._cache is None:
+            self._cache = self._last = self.job()[1]()
+        return self._cache[0]
+
+    def set_result(self, version: int, result) -> bool:
+        """Take a morph computed by :meth:`job`; ignored if the state has changed since."""
+        if version != self.version:
+            return False
+        self._cache = self._last = result
+        self._notify("computed")
+        return True
+
+    def _compute(self):
+        if self._cache is not None:
+            return self._cache
+        if self.defer:
+            return self._last  # a result for this state is on its way
+        t0 = time.perf_counter()
+        self._cache = self._last = self.job()[1]()
+        self.compute_seconds = time.perf_counter() - t0
         return self._cache
 
     @property
@@ -365,6 +399,7 @@ class EditorModel:
         self._undo.clear()
         self._redo.clear()
         self._cache = None
+        self.version += 1
         self.dirty = False
         self._notify("all")
 

@@ -276,3 +276,22 @@ def test_wheel_zoom_and_middle_button_pan_change_the_view_not_the_model(window):
     QTest.mouseRelease(canvas.viewport(), Qt.MiddleButton, Qt.NoModifier, start + QPoint(-30, 0))
     assert canvas.horizontalScrollBar().value() != h0
     assert window.model.placement("target") == placement
+
+
+def test_slow_morphs_are_computed_off_the_ui_thread(window, qtbot, tmp_path):
+    m, rc = window.model, window.recompute
+    rc.slow_seconds = 0.0  # treat every morph as slow
+    before = m.morph
+    m.move("target", 0.25, 0.0)
+    assert m.defer and m.morph is before  # the last result is shown meanwhile
+    assert window.export("svg", tmp_path / "x.svg", 4)
+    assert m.current_morph() is not before  # exports always take the current state
+    qtbot.waitUntil(lambda: not m.defer, timeout=5000)
+    assert m.morph is not before
+    np.testing.assert_allclose(m.morph.target, m.placed("target"))
+    # edits in quick succession give one job for the last state only
+    for _ in range(5):
+        m.move("target", 0.01, 0.0)
+    qtbot.waitUntil(lambda: not m.defer, timeout=5000)
+    np.testing.assert_allclose(m.morph.target, m.placed("target"))
+    assert rc.pending == 0
