@@ -295,3 +295,18 @@ def test_slow_morphs_are_computed_off_the_ui_thread(window, qtbot, tmp_path):
     qtbot.waitUntil(lambda: not m.defer, timeout=5000)
     np.testing.assert_allclose(m.morph.target, m.placed("target"))
     assert rc.pending == 0
+
+
+def test_dropping_svg_files_imports_them(qtbot, tmp_path):
+    from PySide6.QtCore import QMimeData, QPointF, QUrl
+    from PySide6.QtGui import QDropEvent
+
+    w = MainWindow(EditorModel())
+    qtbot.addWidget(w)
+    mime = QMimeData()
+    mime.setUrls([QUrl.fromLocalFile(str(EXAMPLES / "spiral-source.svg")),
+                  QUrl.fromLocalFile(str(EXAMPLES / "spiral-target.svg"))])
+    event = QDropEvent(QPointF(10, 10), Qt.CopyAction, mime, Qt.LeftButton, Qt.NoModifier)
+    w.dropEvent(event)
+    assert w.model.ready and w.model.morph is not None
+    assert len(w.model.decomposition.parts) == 1  # the spiral arm grows out of the disc
