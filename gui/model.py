@@ -10,8 +10,6 @@ the editor can show it and the user can move the shape on.
 
 import json
 import math
-import os
-import tempfile
 import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -20,6 +18,7 @@ import numpy as np
 
 import growmorph
 from growmorph.errors import GrowmorphError
+from growmorph.io.svg_out import write_text
 
 __all__ = ["FORMAT", "ROLES", "EditorModel", "Placement", "ProjectError"]
 
@@ -139,23 +138,21 @@ class EditorModel:
             do, undo, _, what = self._undo[-1]
             self._undo[-1] = (do, undo, None, what)
 
-    def undo(self) -> bool:
-        if not self._undo:
+    def _step(self, source: list, dest: list, forward: bool) -> bool:
+        """Move the newest step from one stack to the other, redoing or undoing it."""
+        if not source:
             return False
-        do, undo, key, what = self._undo.pop()
-        undo()
-        self._redo.append((do, undo, key, what))
-        self._changed(what)
+        step = source.pop()
+        (step[0] if forward else step[1])()
+        dest.append(step)
+        self._changed(step[3])
         return True
 
+    def undo(self) -> bool:
+        return self._step(self._undo, self._redo, forward=False)
+
     def redo(self) -> bool:
-        if not self._redo:
-            return False
-        do, undo, key, what = self._redo.pop()
-        do()
-        self._undo.append((do, undo, key, what))
-        self._changed(what)
-        return True
+        return self._step(self._redo, self._undo, forward=True)
 
     @property
     def can_undo(self) -> bool:
@@ -379,16 +376,7 @@ class EditorModel:
 
     def save(self, path):
         """Write the project atomically (a temporary file in the same folder, then a rename)."""
-        path = Path(path)
-        text = json.dumps(self.to_dict())
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent or ".")
-        try:
-            with os.fdopen(fd, "w", encoding="utf-8") as f:
-                f.write(text)
-            os.replace(tmp, path)
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
+        path = write_text(json.dumps(self.to_dict()), path)
         self.dirty = False
         return path
 

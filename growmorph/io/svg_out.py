@@ -185,9 +185,20 @@ def filmstrip_svg(frames, cell: int = 120, fill: str = "#3a7bd5", precision: int
 
 
 def write_text(text: str, path) -> Path:
-    """Write a text file atomically (a temporary file, then a rename)."""
+    """Write a text file atomically: a temporary file in the same folder, then a rename.
+
+    A failed write leaves the old file as it was and no temporary file behind.
+    """
+    import os
+    import tempfile
+
     path = Path(path)
-    tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(text, encoding="utf-8")
-    tmp.replace(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
     return path
