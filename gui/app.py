@@ -44,7 +44,8 @@ AUTOSAVE_MS = 30_000
 
 def autosave_path() -> Path:
     """Where the editor keeps its recovery copy between saves."""
-    base = os.environ.get("GROWMORPH_EDITOR_HOME") or Path(tempfile.gettempdir()) / "growmorph-editor"
+    default = Path(tempfile.gettempdir()) / "growmorph-editor"
+    base = os.environ.get("GROWMORPH_EDITOR_HOME") or default
     return Path(base) / "autosave.growmorph.json"
 
 
