@@ -13,4 +13,4 @@ REPO = Path(__file__).resolve().parents[1]
 def test_import_contracts_are_kept():
     res = subprocess.run(["lint-imports"], cwd=REPO, capture_output=True, text=True)
     assert res.returncode == 0, res.stdout[-2000:]
-    assert "2 kept, 0 broken" in res.stdout
+    assert "3 kept, 0 broken" in res.stdout
