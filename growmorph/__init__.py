@@ -7,6 +7,7 @@ without a closing vertex. Every function taking a shape also takes a shapely
 
 from . import core_increment  # the package, callable as core_increment(source, target, ...)
 from .api import METHODS, morph
+from .certificate import Validity, invalid_frames, validity
 from .core_increment import Decomposition, Part, decompose
 from .errors import (
     ContainmentError,
@@ -36,13 +37,16 @@ __all__ = [
     "PathMorph",
     "SvgError",
     "UnsupportedShapeError",
+    "Validity",
     "VertexPaths",
     "__version__",
     "as_ring",
     "core_increment",
     "crossing_frames",
     "decompose",
+    "invalid_frames",
     "morph",
     "proper_crossings",
     "resample",
+    "validity",
 ]

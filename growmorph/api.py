@@ -12,6 +12,7 @@ METHODS = {
     "perimeter": core_increment,
     "half-line": core_increment,
     "projection": core_increment,
+    "geodesic": core_increment,
     "auto": core_increment,
     "linear": linear,
     "merging": merging,

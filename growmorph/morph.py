@@ -103,6 +103,37 @@ class Morph:
                 f"source={len(self.source)} target={len(self.target)}>")
 
 
+class _CertifiedMeta(dict):
+    """``meta`` of a vertex-path morph: the certificate is computed on first use.
+
+    ``meta["certified"]``, ``meta["first_invalid_t"]`` and ``meta["validity"]``
+    come from :func:`growmorph.validity` the first time any of them is read
+    (``auto`` fills them in as it goes), so morphs nobody asks about cost
+    nothing extra.
+    """
+
+    _KEYS = ("certified", "first_invalid_t", "validity")
+
+    def __init__(self, data, morph):
+        super().__init__(data)
+        self._morph = morph
+
+    def __missing__(self, key):
+        if key not in self._KEYS:
+            raise KeyError(key)
+        from .certificate import validity  # the certificate builds on morphs
+
+        v = validity(self._morph)
+        self.update(certified=v.certified, first_invalid_t=v.first_invalid_t, validity=v)
+        return self[key]
+
+    def get(self, key, default=None):
+        try:
+            return self[key]
+        except KeyError:
+            return default
+
+
 class PathMorph(Morph):
     """A morph made of vertex paths: one ring of ``M`` vertices, each on a path.
 
@@ -119,7 +150,7 @@ class PathMorph(Morph):
     def __init__(self, source, target, paths: VertexPaths, method: str,
                  interpolation: str = "linear", meta: dict | None = None):
         check_choice("interpolation", interpolation, INTERPOLATIONS)
-        super().__init__(source, target, method, meta)
+        super().__init__(source, target, method, _CertifiedMeta(meta or {}, self))
         self.paths = paths
         self.interpolation = interpolation
 

@@ -177,6 +177,12 @@ class VertexPaths:
                 oc = np.take(p0[c], i0)
                 oc += dt * np.take(vel[c], i0)
                 out[:, :, c] = oc
+        if interpolation == "linear":
+            # at or past a segment's end: its end knot exactly (p0 + h * vel
+            # is off by rounding), so vertices resting at one point coincide
+            end = dt >= h
+            if end.any():
+                out[end] = self.points.reshape(m * k, -1)[i0[end] + 1]
         else:
             with np.errstate(divide="ignore", invalid="ignore"):
                 u = np.where(h > 0, dt / h, 1.0)

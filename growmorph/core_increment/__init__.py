@@ -15,9 +15,10 @@ import types
 import numpy as np
 
 from ..errors import InvalidOptionError, check_choice
-from ..geometry import as_ring, crossing_frames
+from ..geometry import as_ring
 from ..geometry import resample as resample_ring
 from ..morph import PathMorph
+from .auto import choose
 from .decompose import GROW, VANISH, Decomposition, Part, decompose, decompose_rings
 from .growing import GROWING_METHODS, GrowthPaths, grow
 from .merge import SCHEDULES, TIMINGS, merge
@@ -36,12 +37,6 @@ __all__ = [
     "grow",
     "merge",
 ]
-
-#: Methods ``method="auto"`` chooses from, per part.
-AUTO_CANDIDATES = ("perimeter", "half-line", "projection", "projection-2")
-#: Frames ``auto`` looks at to count crossings.
-AUTO_FRAMES = 21
-
 
 def _resample_length(resample, a, b):
     if resample is None or resample is False:
@@ -65,44 +60,6 @@ def _method_name(method, projection_steps):
     if method == "projection" and projection_steps == 2:
         return "projection-2"
     return method
-
-
-def _score(dec: Decomposition, growth: dict, timing, schedule, interpolation):
-    """(frames with proper crossings, total travel) of the morph made of ``growth``."""
-    paths = merge(dec, growth, timing, schedule)
-    frames = paths.evaluate(np.linspace(0, 1, AUTO_FRAMES), interpolation)
-    return int((crossing_frames(frames) > 0).sum()), float(paths.travel().sum())
-
-
-def _auto(dec: Decomposition, auto_ids, growth: dict, chosen: dict, timing, schedule,
-          interpolation):
-    """Choose a method for each part in ``auto_ids``, in place in ``growth``/``chosen``.
-
-    First each part alone with the core (its own crossings, then its travel);
-    then, if the whole morph still has crossings (parts sweeping through one
-    another), one greedy pass over the parts, largest first, keeping any
-    change that lowers the whole morph's score.
-    """
-    options = {}
-    for pid in auto_ids:
-        part = dec.parts[pid]
-        options[pid] = {name: grow(name, part.c1, part.c0) for name in AUTO_CANDIDATES}
-        best = min(AUTO_CANDIDATES, key=lambda name: _score(
-            dec, {pid: options[pid][name]}, timing, schedule, interpolation))
-        growth[pid], chosen[pid] = options[pid][best], best
-    if len(dec.parts) < 2 or not auto_ids:
-        return
-    score = _score(dec, growth, timing, schedule, interpolation)
-    for pid in sorted(auto_ids, key=lambda i: -dec.parts[i].area):
-        if score[0] == 0:
-            break
-        for name in AUTO_CANDIDATES:
-            if name == chosen[pid]:
-                continue
-            trial = {**growth, pid: options[pid][name]}
-            s = _score(dec, trial, timing, schedule, interpolation)
-            if s < score:
-                score, growth[pid], chosen[pid] = s, options[pid][name], name
 
 
 def core_increment(source, target, method: str = "perimeter", *, core=None,
@@ -163,7 +120,7 @@ def core_increment(source, target, method: str = "perimeter", *, core=None,
     >>> m.frames(5).shape[0], bool(np.allclose(m.at(0.0)[0], m.at(1.0)[0]))
     (5, True)
     """
-    check_choice("method", method, (*GROWING_METHODS[:3], "auto"))
+    check_choice("method", method, (*GROWING_METHODS[:3], "geodesic", "auto"))
     check_choice("projection_steps", projection_steps, (1, 2))
     check_choice("timing", timing, TIMINGS)
     check_choice("schedule", schedule, SCHEDULES)
@@ -185,17 +142,28 @@ def core_increment(source, target, method: str = "perimeter", *, core=None,
         if name == "auto":
             auto_ids.append(part.id)
         else:
-            growth[part.id], chosen[part.id] = grow(name, part.c1, part.c0), name
-    _auto(dec, auto_ids, growth, chosen, timing, schedule, interpolation)
-    paths = merge(dec, growth, timing, schedule)
+            growth[part.id] = grow(name, part.c1, part.c0, part.contact == "cut")
+            chosen[part.id] = name
+    certificate = None
+    if auto_ids:
+        paths, chosen, schedule_used, certificate = choose(
+            dec, auto_ids, growth, chosen, source=a, target=b, timing=timing,
+            schedule=schedule, interpolation=interpolation)
+    else:
+        paths, schedule_used = merge(dec, growth, timing, schedule), schedule
     meta = {
         "decomposition": dec,
         "part_methods": chosen,
+        "schedule": schedule_used,
         "options": {"method": method, "core": core, "projection_steps": projection_steps,
                     "resample": resample, "timing": timing, "interpolation": interpolation,
                     "schedule": schedule},
     }
-    return PathMorph(a, b, paths, method, interpolation, meta)
+    m = PathMorph(a, b, paths, method, interpolation, meta)
+    if certificate is not None:
+        m.meta.update(certified=certificate.certified,
+                      first_invalid_t=certificate.first_invalid_t, validity=certificate)
+    return m
 
 
 class _CallablePackage(types.ModuleType):

@@ -35,7 +35,7 @@ from ..errors import InvalidOptionError, check_choice
 __all__ = ["GROWING_METHODS", "GrowthPaths", "grow"]
 
 #: Growing methods by name; ``projection-2`` is two-step projection.
-GROWING_METHODS = ("perimeter", "half-line", "projection", "projection-2")
+GROWING_METHODS = ("perimeter", "half-line", "projection", "projection-2", "geodesic")
 
 
 @dataclass(frozen=True)
@@ -48,24 +48,39 @@ class GrowthPaths:
         Knot positions, first on C0, last on C1.
     counts : (n,) int64
         Knots per path, >= 2.
+    radii : (n, K) float64 or None
+        Geodesic growth only: each knot's distance from C0 along its path.
+        The part's time is then ``radius / radii.max()`` whatever the timing.
+    closed : bool
+        The paths replace the whole core ring (geodesic growth of a part
+        around the core): no fixed vertex stays where it was cut open.
     """
 
     points: np.ndarray
     counts: np.ndarray
+    radii: np.ndarray | None = None
+    closed: bool = False
 
     def __len__(self):
         return len(self.counts)
 
 
-def grow(method: str, c1, c0) -> GrowthPaths:
+def grow(method: str, c1, c0, closed: bool = False) -> GrowthPaths:
     """Growing paths of one part by the named method.
 
     Parameters
     ----------
-    method : {'perimeter', 'half-line', 'projection', 'projection-2'}
+    method : {'perimeter', 'half-line', 'projection', 'projection-2', 'geodesic'}
     c1 : (n1 + 2, 2) float64
     c0 : (n0 + 2, 2) float64
+    closed : bool
+        The part surrounds the core (``contact='cut'``); only geodesic growth
+        uses it, to grow from the whole core outline instead of the cut.
     """
+    if method == "geodesic":
+        from .geodesic import geodesic  # geodesic builds on this module
+
+        return geodesic(c1, c0, closed=closed)
     if method == "perimeter":
         return perimeter(c1, c0)
     if method == "half-line":

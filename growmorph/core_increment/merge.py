@@ -51,7 +51,9 @@ def _block(g: GrowthPaths, timing: str, vanish: bool, window):
     idx = np.maximum(last - q, 0) if vanish else np.minimum(q, last)  # growing knot per slot
     points = g.points[np.arange(n)[:, None], idx] if vanish else g.points
     cum = None
-    if timing == "arc":
+    if g.radii is not None:  # geodesic: the time is the radius
+        cum = g.radii
+    elif timing == "arc":
         seg = np.sqrt((np.diff(g.points, axis=1) ** 2).sum(axis=2))  # padding adds zeros
         cum = np.zeros((n, k))
         np.cumsum(seg, axis=1, out=cum[:, 1:])
@@ -143,10 +145,12 @@ def merge(dec: Decomposition, growth: dict, timing: str = "steps",
         jump = None
         for p in starts.get(i, ()):
             g = growth[p.id]
+            if g.closed:  # the part's vertices replace the whole core ring
+                fixed.pop()
             if len(g):
                 flush()
                 pieces.append(_block(g, timing, p.kind == VANISH, windows[p.kind]))
-            if p.contact in ("point", "cut"):
+            if p.contact == "point" or (p.contact == "cut" and not g.closed):
                 fixed.append(i)  # the loop closes at the same vertex
             if p.contact in ("chain", "cut"):
                 jump = p.span[1] % n

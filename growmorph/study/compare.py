@@ -26,6 +26,7 @@ __all__ = ["METRICS", "Table", "compare"]
 #: Metric groups and the columns they add.
 METRICS = {
     "crossings": ("crossing_frames", "crossing_share"),
+    "invalid": ("invalid_frames", "invalid_share"),
     "first_crossing": ("first_crossing_t",),
     "area": ("min_area_ratio", "area_monotonic"),
     "travel": ("travel",),
@@ -101,6 +102,8 @@ class Table:
             if ok and "crossing_frames" in self.columns:
                 row["pairs_with_crossings"] = float(np.mean([r["crossing_frames"] > 0
                                                              for r in ok]))
+            if ok and "invalid_frames" in self.columns:
+                row["pairs_with_invalid"] = float(np.mean([r["invalid_frames"] > 0 for r in ok]))
             for c in numeric:
                 vals = [r[c] for r in ok if isinstance(r.get(c), (int, float))
                         and not isinstance(r.get(c), bool) and r.get(c) is not None]
@@ -156,6 +159,8 @@ def _row(task):
         row["vertices"] = m.n_vertices
         if "crossings" in groups:
             row["crossing_frames"], row["crossing_share"] = M.crossing_share(m, frames)
+        if "invalid" in groups:
+            row["invalid_frames"], row["invalid_share"] = M.invalid_share(m, frames)
         if "first_crossing" in groups:
             row["first_crossing_t"] = (M.first_crossing_time(m) if isinstance(m, PathMorph)
                                        else None)

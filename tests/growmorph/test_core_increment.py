@@ -17,10 +17,11 @@ from growmorph import (
     PathMorph,
     crossing_frames,
 )
+from growmorph.core_increment.auto import AUTO_CANDIDATES
 
 from ..conftest import circle, region_error, spiral_arm, square, star
 
-METHODS = ["perimeter", "half-line", "projection", "auto"]
+METHODS = ["perimeter", "half-line", "projection", "geodesic", "auto"]
 OPTIONS = [dict(method=m, schedule=s) for m, s in
            itertools.product(METHODS, ["simultaneous", "sequential"])]
 OPTIONS += [dict(method="projection", projection_steps=2), dict(timing="arc"),
@@ -58,6 +59,8 @@ def assert_contract(m, source, target):
     inner = set()
     for p in dec.parts:
         inner.update(map(tuple, p.c0[1:-1]))
+        if p.contact == "cut" and m.meta["part_methods"][p.id] == "geodesic":
+            inner.update(map(tuple, p.c0))  # it inflates from the whole core outline
     for v in map(tuple, dec.core):
         if v not in inner:
             assert (f[0, fixed] == v).all(axis=1).any(), v
@@ -188,8 +191,7 @@ def test_dev_corpus_exact_endpoints(dev_pairs):
 def test_dev_corpus_auto_sample(dev_pairs):
     for p in dev_pairs[::8]:
         m = growmorph.morph(p["source"], p["target"], method="auto")
-        assert set(m.meta["part_methods"].values()) <= {
-            "perimeter", "half-line", "projection", "projection-2"}
+        assert set(m.meta["part_methods"].values()) <= set(AUTO_CANDIDATES)
         assert_contract(m, p["source"], p["target"])
 
 

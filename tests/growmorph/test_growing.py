@@ -15,6 +15,16 @@ def chains(n1, n0):
     return c1, c0
 
 
+def _arc_position(chain, p):
+    """Position of point p on the polyline: edge index + fraction (NaN if off it)."""
+    for i, (a, b) in enumerate(zip(chain[:-1], chain[1:])):
+        d = b - a
+        s = float(np.dot(p - a, d) / np.dot(d, d))
+        if -1e-12 <= s <= 1 + 1e-12 and np.hypot(*(a + s * d - p)) < 1e-9:
+            return i + min(max(s, 0.0), 1.0)
+    return np.nan
+
+
 CASES = [(3, 3), (4, 4), (2, 6), (3, 8), (7, 2), (8, 1), (5, 0), (0, 5), (1, 1), (6, 3)]
 
 
@@ -25,11 +35,15 @@ def test_paths_start_on_c0_cover_it_and_end_on_c1(method, n1, n0):
     g = grow(method, c1, c0)
     first = g.points[:, 0]
     last = g.points[np.arange(len(g)), g.counts - 1]
-    # Every C1 vertex is reached, in order along C1 (duplicates allowed).
+    # Every C1 vertex is reached, in order along C1 (duplicates allowed;
+    # geodesic growth also ends vertices on C1's edges, where it densifies).
     if n1:
-        idx = [int(np.flatnonzero((c1 == p).all(axis=1))[0]) for p in last]
-        assert sorted(set(idx)) == list(range(1, n1 + 1))
-        assert idx == sorted(idx)
+        along = [_arc_position(c1, p) for p in last]
+        assert np.all(np.diff(along) >= -1e-12)
+        ends = {tuple(np.round(p, 12)) for p in last}
+        assert all(tuple(np.round(v, 12)) in ends for v in c1[1:-1])
+        if method != "geodesic":
+            assert all(np.isclose(a, np.round(a)) for a in along)
     # Paths start on the base (C0 is the x axis here), in order along it, and
     # every C0 vertex is a start, so the collapsed part lies exactly on C0.
     np.testing.assert_allclose(first[:, 1], 0, atol=1e-15)

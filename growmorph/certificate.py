@@ -1,0 +1,396 @@
+"""Is a morph's outline simple for every t in [0, 1]? One home for the answer.
+
+A vertex-path morph moves every vertex linearly between its knots. Between
+the knots of three vertices ``p``, ``a``, ``b`` all three move linearly, so
+``p(t)`` meets the line of the edge ``a(t) b(t)`` where
+``cross(b - a, p - a)``, a quadratic in t, vanishes. An outline can only
+start to cross itself where some vertex passes through some non-adjacent
+edge, so these roots (inside the edge, ends included) are the only times at
+which a proper crossing can begin: this is continuous collision detection in
+2D, exact up to rounding, and it finds crossings that live between two
+sampled frames.
+
+The broad phase works on pieces of motion, not on frames: every vertex's
+path segment (between its own knots) and every edge's piece (between the
+knots of its two ends) gets a box in space; GEOS's STRtree pairs the boxes
+that meet, and pairs whose time spans do not overlap are dropped. The
+narrow phase solves all quadratics at once; at each root the vertex's two
+edges are tested against the edge just after it (half-way to the next root
+of the same pair): a proper crossing there is a crossing of the outline.
+
+The quality standard is stricter than "no proper crossing": a frame must be
+a valid polygon for GEOS after dropping repeated consecutive vertices (no
+self-touching, no zero-width spike). Touching lasts an instant or stays
+over an interval; the certificate samples the second kind on a grid of
+``frames`` times (201 by default, the quality standard's) and reports the
+first invalid one. So ``first_invalid_t`` is exact for crossings and
+``1 / (frames - 1)``-accurate for touching and spikes.
+"""
+
+from typing import NamedTuple
+
+import numpy as np
+import shapely
+
+from .tolerance import scale_of, tol
+
+#: Time slabs of the broad phase (more: smaller boxes, more of them).
+_SLABS = 4
+
+__all__ = ["Validity", "first_crossing_time", "invalid_frames", "validity"]
+
+
+class Validity(NamedTuple):
+    """The certificate of a morph.
+
+    Attributes
+    ----------
+    certified : bool
+        No proper crossing at any t in [0, 1] and every sampled inner frame
+        valid for GEOS.
+    first_invalid_t : float or None
+        The first time the outline crosses itself (exact) or a sampled frame
+        is invalid, whichever comes first.
+    first_crossing_t : float or None
+        The exact first time of a proper crossing.
+    reason : str
+        ``''``, ``'crossing'`` or what GEOS says of the first invalid frame.
+    """
+
+    certified: bool
+    first_invalid_t: float | None
+    first_crossing_t: float | None
+    reason: str
+
+
+def _cross(ax, ay, bx, by):
+    return ax * by - ay * bx
+
+
+def _positions(vp, rows, ts):
+    """Positions of vertices ``rows`` at times ``ts`` (pairwise), linear paths."""
+    m, k = vp.times.shape
+    times = vp.times
+    # number of inner knots at or before t, per query (paths are short)
+    inner = times[rows, 1:-1] if k > 2 else np.zeros((len(rows), 0))
+    cnt = vp.counts[rows]
+    qq = np.arange(inner.shape[1])[None, :]
+    seg = ((inner <= ts[:, None]) & (qq < (cnt - 2)[:, None])).sum(axis=1)
+    t0 = times[rows, seg]
+    t1 = times[rows, seg + 1]
+    p0 = vp.points[rows, seg]
+    p1 = vp.points[rows, seg + 1]
+    h = t1 - t0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        f = np.clip(np.where(h > 0, (ts - t0) / h, 1.0), 0.0, 1.0)
+    return p0 + f[:, None] * (p1 - p0)
+
+
+def _pieces(vp, rows_of_piece_ends, grid):
+    """Time pieces over which the given vertices all move linearly.
+
+    ``rows_of_piece_ends`` is a tuple of (M,) row arrays (one for a vertex,
+    two for an edge); pieces are also cut at the ``grid`` times, so that each
+    lies in one time slab. Returns (owner, t0, t1, slab) for every piece.
+    """
+    m = len(vp)
+    knots = [vp.times[r] for r in rows_of_piece_ends]
+    allk = np.concatenate(knots + [np.broadcast_to(grid, (m, len(grid)))], axis=1)
+    allk = np.sort(np.clip(allk, 0.0, 1.0), axis=1)
+    t0, t1 = allk[:, :-1], allk[:, 1:]
+    keep = t1 > t0
+    owner = np.broadcast_to(np.arange(m)[:, None], t0.shape)[keep]
+    t0, t1 = t0[keep], t1[keep]
+    slab = np.minimum(np.searchsorted(grid, 0.5 * (t0 + t1), side="right") - 1, len(grid) - 2)
+    return owner, t0, t1, slab
+
+
+def _simplified(vp):
+    """The same motion with the knots where nothing changes dropped.
+
+    A knot between two segments of equal velocity (geodesic growth shares
+    knots between stacked vertices, perimeter growth walks straight core
+    edges) does not bend the motion; fewer knots mean fewer pieces.
+    """
+    from .paths import VertexPaths
+
+    m, k = vp.times.shape
+    if k <= 2:
+        return vp
+    dt = np.diff(vp.times, axis=1)
+    dp = np.diff(vp.points, axis=1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        vel = np.where(dt[..., None] > 0, dp / dt[..., None], np.nan)
+        scale = scale_of(vp.points.reshape(-1, 2))
+        # NaN (a padding step) compares False: such knots stay
+        same = np.all(np.abs(vel[:, 1:] - vel[:, :-1]) <= 1e-9 * scale, axis=2)  # (m, k-2)
+    q = np.arange(k)[None, :]
+    keep = q < vp.counts[:, None]
+    keep[:, 1:-1] &= ~same
+    keep[np.arange(m), vp.counts - 1] = True
+    counts = keep.sum(axis=1)
+    order = np.argsort(~keep, axis=1, kind="stable")
+    kk = int(counts.max())
+    idx = np.minimum(np.arange(kk)[None, :], (counts - 1)[:, None])
+    idx = np.take_along_axis(order, idx, axis=1)
+    return VertexPaths(np.take_along_axis(vp.times, idx, axis=1),
+                       np.take_along_axis(vp.points, idx[..., None], axis=1), counts)
+
+
+def first_crossing_time(morph, eps: float | None = None):
+    """The exact first time a vertex passes through a non-adjacent edge, or None.
+
+    See the module notes. Touching, or a vertex sliding along an edge's line
+    (growth methods move stacked vertices along core arcs), is not a
+    crossing.
+
+    Parameters
+    ----------
+    morph : PathMorph
+    eps : float, optional
+        Distance below which a value counts as zero (default: relative to the
+        morph's size).
+
+    Returns
+    -------
+    float or None
+
+    Examples
+    --------
+    >>> import numpy as np, growmorph
+    >>> from growmorph.morph import PathMorph
+    >>> sq = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float)
+    >>> end = sq.copy(); end[2] = [-1, -1]    # vertex 2 passes through two edges
+    >>> vp = growmorph.VertexPaths(np.tile([0.0, 1.0], (4, 1)), np.stack([sq, end], axis=1))
+    >>> round(first_crossing_time(PathMorph(sq, end, vp, "linear")), 6)
+    0.5
+    """
+    vp = _simplified(morph.paths)
+    m = len(vp)
+    if m < 4:
+        return None
+    scale = scale_of(vp.points.reshape(-1, 2))
+    eps = tol.collinear * scale if eps is None else eps
+    nxt = (np.arange(m) + 1) % m
+    # pieces of vertex motion and of edge motion, with their swept boxes; cut
+    # into time slabs laid side by side in x, so that long motions give small
+    # boxes and boxes of different slabs never meet
+    grid = np.linspace(0.0, 1.0, _SLABS + 1)
+    vo, v0, v1, vs = _pieces(vp, (np.arange(m),), grid)
+    eo, e0, e1, es = _pieces(vp, (np.arange(m), nxt), grid)
+    pv0, pv1 = _positions(vp, vo, v0), _positions(vp, vo, v1)
+    pa0, pa1 = _positions(vp, eo, e0), _positions(vp, eo, e1)
+    pb0, pb1 = _positions(vp, nxt[eo], e0), _positions(vp, nxt[eo], e1)
+    vlo, vhi = np.minimum(pv0, pv1), np.maximum(pv0, pv1)
+    elo = np.minimum.reduce([pa0, pa1, pb0, pb1])
+    ehi = np.maximum.reduce([pa0, pa1, pb0, pb1])
+    # nothing starts between two pieces that both rest, and an edge of zero
+    # length (between stacked vertices) cannot be crossed properly
+    v_moves = np.any(pv0 != pv1, axis=1)
+    e_moves = np.any((pa0 != pa1) | (pb0 != pb1), axis=1)
+    e_real = np.any((pa0 != pb0) | (pa1 != pb1), axis=1)
+    vshift = (3.0 * scale) * vs
+    eshift = (3.0 * scale) * es
+    vlo[:, 0] += vshift
+    vhi[:, 0] += vshift
+    elo[:, 0] += eshift - eps
+    ehi[:, 0] += eshift + eps
+    elo[:, 1] -= eps
+    ehi[:, 1] += eps
+    found = []
+    for vsel, esel in ((v_moves, e_real), (~v_moves, e_real & e_moves)):
+        vi, ei = np.flatnonzero(vsel), np.flatnonzero(esel)
+        if len(vi) and len(ei):
+            a, b = _box_pairs(vlo[vi], vhi[vi], elo[ei], ehi[ei])
+            found.append((vi[a], ei[b]))
+    if not found:
+        return None
+    iv = np.concatenate([f[0] for f in found])
+    ie = np.concatenate([f[1] for f in found])
+    v, e = vo[iv], eo[ie]
+    lo = np.maximum(v0[iv], e0[ie])
+    hi = np.minimum(v1[iv], e1[ie])
+    keep = (v != e) & (v != nxt[e]) & (hi > lo)
+    iv, ie, v, e, lo, hi = iv[keep], ie[keep], v[keep], e[keep], lo[keep], hi[keep]
+    if not len(v):
+        return None
+    # everything is linear on [lo, hi]: interpolate within the pieces
+    fv = np.stack([(lo - v0[iv]) / (v1[iv] - v0[iv]), (hi - v0[iv]) / (v1[iv] - v0[iv])])
+    fe = np.stack([(lo - e0[ie]) / (e1[ie] - e0[ie]), (hi - e0[ie]) / (e1[ie] - e0[ie])])
+    dq, da, db = pv1 - pv0, pa1 - pa0, pb1 - pb0
+    q0, q1 = (pv0[iv] + fv[k][:, None] * dq[iv] for k in (0, 1))
+    a0, a1 = (pa0[ie] + fe[k][:, None] * da[ie] for k in (0, 1))
+    b0, b1 = (pb0[ie] + fe[k][:, None] * db[ie] for k in (0, 1))
+    roots, ok = _contact_roots(q0, q1, a0, a1, b0, b1, eps, scale)
+    cand_t, cand_v, cand_e = [], [], []
+    for r, good in zip(roots, ok):
+        idx = np.flatnonzero(good)
+        cand_t.append(lo[idx] + r[idx] * (hi[idx] - lo[idx]))
+        cand_v.append(v[idx])
+        cand_e.append(e[idx])
+    # a vertex starting or ending a piece on an edge: a knot may turn it across
+    if not sum(len(c) for c in cand_t):
+        return None
+    t = np.concatenate(cand_t)
+    cv = np.concatenate(cand_v)
+    ce = np.concatenate(cand_e)
+    order = np.lexsort((t, ce, cv))
+    t, cv, ce = t[order], cv[order], ce[order]
+    # look just after each root: half-way to the next root of the same pair,
+    # or a small step if none follows soon
+    same_next = np.concatenate([(cv[1:] == cv[:-1]) & (ce[1:] == ce[:-1]), [False]])
+    nxt_t = np.where(same_next, np.concatenate([t[1:], [1.0]]), 1.0)
+    after = np.minimum(t + np.minimum(0.5 * (nxt_t - t), 1e-6), 1.0)
+    after = np.where(after <= t, np.minimum(t + 1e-9, 1.0), after)
+    crossing = _crosses_after(vp, cv, ce, after, nxt, eps, scale)
+    if not crossing.any():
+        return None
+    return float(t[crossing].min())
+
+
+def _box_pairs(alo, ahi, blo, bhi):
+    """Index pairs (i, j) of boxes ``a[i]`` and ``b[j]`` that meet (sweep in x)."""
+    order = np.argsort(blo[:, 0], kind="stable")
+    bx = blo[order, 0]
+    # b boxes that start before an a box may still reach into it
+    reach = float((bhi[:, 0] - blo[:, 0]).max())
+    first = np.searchsorted(bx, alo[:, 0] - reach, side="left")
+    last = np.searchsorted(bx, ahi[:, 0], side="right")
+    counts = np.maximum(last - first, 0)
+    total = int(counts.sum())
+    if total == 0:
+        return np.empty(0, np.int64), np.empty(0, np.int64)
+    i = np.repeat(np.arange(len(alo)), counts)
+    j = order[np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts)
+              + np.repeat(first, counts)]
+    keep = ((blo[j, 0] <= ahi[i, 0]) & (alo[i, 0] <= bhi[j, 0])
+            & (blo[j, 1] <= ahi[i, 1]) & (alo[i, 1] <= bhi[j, 1]))
+    return i[keep], j[keep]
+
+
+def _contact_roots(q0, q1, a0, a1, b0, b1, eps, scale):
+    """Roots in [0, 1] of ``cross(b - a, q - a)`` with q inside the edge."""
+    e0, de = b0 - a0, (b1 - b0) - (a1 - a0)
+    w0, dw = q0 - a0, (q1 - q0) - (a1 - a0)
+    c0 = _cross(e0[:, 0], e0[:, 1], w0[:, 0], w0[:, 1])
+    c1 = (_cross(e0[:, 0], e0[:, 1], dw[:, 0], dw[:, 1])
+          + _cross(de[:, 0], de[:, 1], w0[:, 0], w0[:, 1]))
+    c2 = _cross(de[:, 0], de[:, 1], dw[:, 0], dw[:, 1])
+    zero = eps * scale  # cross products are lengths squared
+    moving = (np.abs(c0) + np.abs(c1) + np.abs(c2)) > zero
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        disc = c1 * c1 - 4 * c2 * c0
+        sq = np.sqrt(np.maximum(disc, 0.0))
+        quad = np.abs(c2) > zero
+        r1 = np.where(quad, (-c1 - np.copysign(sq, c1)) / (2 * c2), -c0 / c1)
+        r2 = np.where(quad, c0 / (c2 * r1), np.nan)
+        start = np.abs(c0) <= zero
+        r2 = np.where(start, np.where(quad, -c1 / c2, np.nan), r2)
+        r1 = np.where(start, 0.0, r1)
+    out, oks = [], []
+    for r in (r1, r2):
+        ok = moving & np.isfinite(r) & (r >= 0) & (r <= 1) & (disc >= -zero * zero)
+        rr = np.where(ok, r, 0.0)
+        et = e0 + de * rr[:, None]
+        wt = w0 + dw * rr[:, None]
+        s = (et * wt).sum(axis=1) / np.maximum((et * et).sum(axis=1), 1e-300)
+        ok &= (s >= -1e-9) & (s <= 1 + 1e-9)
+        out.append(rr)
+        oks.append(ok)
+    return out, oks
+
+
+def _crosses_after(vp, v, e, ts, nxt, eps, scale):
+    """Whether an edge at vertex ``v`` properly crosses edge ``e`` at times ``ts``."""
+    m = len(vp)
+    prv = (v - 1) % m
+    a = _positions(vp, e, ts)
+    b = _positions(vp, nxt[e], ts)
+    out = np.zeros(len(v), bool)
+    for u, w in ((prv, v), (v, nxt[v])):
+        skip = (u == e) | (u == nxt[e]) | (w == e) | (w == nxt[e])
+        p = _positions(vp, u, ts)
+        q = _positions(vp, w, ts)
+        out |= _proper(p, q, a, b, eps) & ~skip
+    return out
+
+
+def _proper(p, q, a, b, eps):
+    d1, d2 = q - p, b - a
+    ea = eps * np.hypot(d1[:, 0], d1[:, 1])
+    eb = eps * np.hypot(d2[:, 0], d2[:, 1])
+    o1 = _cross(d1[:, 0], d1[:, 1], (a - p)[:, 0], (a - p)[:, 1])
+    o2 = _cross(d1[:, 0], d1[:, 1], (b - p)[:, 0], (b - p)[:, 1])
+    o3 = _cross(d2[:, 0], d2[:, 1], (p - a)[:, 0], (p - a)[:, 1])
+    o4 = _cross(d2[:, 0], d2[:, 1], (q - a)[:, 0], (q - a)[:, 1])
+    return ((((o1 > ea) & (o2 < -ea)) | ((o1 < -ea) & (o2 > ea)))
+            & (((o3 > eb) & (o4 < -eb)) | ((o3 < -eb) & (o4 > eb))))
+
+
+def invalid_frames(frames) -> np.ndarray:
+    """Whether each ``(T, M, 2)`` frame is invalid for GEOS after dropping repeats.
+
+    Repeated consecutive vertices (stacked growth vertices) are dropped
+    first; what remains must be a valid polygon: no crossing, no touching,
+    no zero-width spike.
+    """
+    f = np.asarray(frames, dtype=np.float64)
+    t, m = f.shape[:2]
+    keep = np.any(f != np.roll(f, 1, axis=1), axis=2)  # (T, M)
+    keep[:, 0] |= ~keep.any(axis=1)  # a frame collapsed to one point keeps one vertex
+    counts = keep.sum(axis=1)
+    coords = f[keep]
+    rings = shapely.linearrings(
+        np.concatenate([coords, np.zeros((0, 2))]) if len(coords) else coords,
+        indices=np.repeat(np.arange(t), counts),
+    ) if (counts >= 3).all() else None
+    if rings is None:
+        out = counts < 3
+        ok = np.flatnonzero(~out)
+        if len(ok):
+            out[ok] = invalid_frames(f[ok])
+        return out
+    return ~shapely.is_valid(shapely.polygons(rings))
+
+
+def validity(morph, frames: int = 201) -> Validity:
+    """The validity certificate of a vertex-path morph (see the module notes).
+
+    Parameters
+    ----------
+    morph : PathMorph
+    frames : int
+        Sampled frames for touching and spikes (crossings are found exactly).
+
+    Returns
+    -------
+    Validity
+
+    Examples
+    --------
+    >>> import growmorph
+    >>> sq = [[0, 0], [2, 0], [2, 2], [0, 2]]
+    >>> m = growmorph.morph(sq, [[1, 1], [3, 1], [3, 3], [1, 3]], method="geodesic")
+    >>> growmorph.validity(m).certified
+    True
+    """
+    t_cross = first_crossing_time(morph)
+    ts = np.linspace(0.0, 1.0, frames)[1:-1]
+    if t_cross is not None:
+        ts = ts[ts < t_cross]
+    t_bad, reason = None, ""
+    if len(ts):
+        bad = np.flatnonzero(invalid_frames(morph.frames(ts)))
+        if len(bad):
+            t_bad = float(ts[bad[0]])
+            from shapely.geometry import Polygon
+            from shapely.validation import explain_validity
+
+            ring = morph.at(t_bad)
+            ring = ring[np.any(ring != np.roll(ring, 1, axis=0), axis=1)]
+            reason = explain_validity(Polygon(ring)) if len(ring) >= 3 else "collapsed"
+    if t_bad is None and t_cross is not None:
+        return Validity(False, t_cross, t_cross, "crossing")
+    if t_bad is not None:
+        return Validity(False, t_bad, t_cross, reason)
+    return Validity(True, None, None, "")

@@ -1,0 +1,577 @@
+"""Geodesic growing: every free vertex travels along its shortest path inside the part.
+
+The thesis (9.2) asks for growth formulated in terms of differential
+geometry. Here a part P with contact chain C0 grows as the sublevel set of the
+distance to C0 measured inside P: at growth radius ``r`` the frame is
+``{x in P : d_P(x, C0) <= r}``, sampled by the vertices of C1.
+
+- Every vertex of C1 travels along its shortest path inside P from C0. Such a
+  path is a polyline that bends at reflex vertices of P and leaves C0 either
+  perpendicularly from an edge or from a vertex (the source is the whole
+  chain, interior points of its edges included). At radius ``r`` the vertex
+  sits at arc length ``r`` along its path, or at its final place if that is
+  nearer than ``r``. Shortest paths from one source do not cross, so the
+  vertices keep their order along the front.
+- Every vertex of C0 between the intersection vertices must be where some
+  path starts, or the collapsed part would not be the core exactly. Where no
+  C1 vertex has its foot there, a point of C1 is inserted where the feet pass
+  over the C0 vertex (found by bisection along C1: feet move monotonically
+  along C0 as one walks along C1). In a fan of a reflex C0 corner that point's
+  own shortest path starts at the corner; at a convex corner it lies where
+  the feet jump from one edge to the next, and its path runs straight from
+  the corner (along the bisector the two fronts meet on), timed to arrive
+  when the front does.
+- C1 is densified first (no edge longer than ``spacing``) so that the chords
+  between neighbouring vertices on the front stay inside P; the caller checks
+  the merged morph with :func:`growmorph.validity` and halves the spacing
+  where that fails.
+- Timing is the radius itself: knot ``q`` of a path carries its arc length
+  from C0 (``GrowthPaths.radii``), and the part's time is ``r / r_max``, so
+  the front moves at one speed everywhere, whatever ``timing`` says.
+- A part around the whole core (one shape inside the other, ``closed=True``)
+  inflates from the whole core outline: C0 is the closed core ring, the
+  moving vertices are the outer ring's, and no fixed vertex stays on the cut.
+
+Shortest paths are exact up to rounding: Dijkstra (``scipy.sparse.csgraph``)
+over the visibility graph of P's reflex vertices, with a super-source joined
+to each node by its straight distance to the nearest visible point of C0.
+Visibility is decided in numpy with orientation tests against every edge of
+P, the interior wedges at the segment's ends and at boundary vertices it
+passes through, and a point-in-polygon test of its midpoint.
+"""
+
+import numpy as np
+from scipy.sparse.csgraph import dijkstra
+
+from ..tolerance import TINY, scale_of
+from .growing import GrowthPaths
+
+__all__ = ["DEFAULT_SPACING", "geodesic"]
+
+#: Default C1 densification: no C1 edge longer than this share of the part's size.
+DEFAULT_SPACING = 1 / 24
+#: Bisection steps for the C1 point where the feet pass over a C0 vertex.
+_BISECTIONS = 18
+_TWO_PI = 2.0 * np.pi
+
+
+def _cross(u, v):
+    return u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]
+
+
+class _Region:
+    """The part as rings with the interior on their left, for visibility tests."""
+
+    def __init__(self, rings, scale):
+        self.scale = scale
+        a, nxt, prv = [], [], []
+        start = 0
+        for r in rings:
+            n = len(r)
+            a.append(r)
+            idx = np.arange(n) + start
+            nxt.append(np.roll(idx, -1))
+            prv.append(np.roll(idx, 1))
+            start += n
+        self.v = np.concatenate(a)
+        self.next = np.concatenate(nxt)
+        self.prev = np.concatenate(prv)
+        self.ea = self.v
+        self.eb = self.v[self.next]
+        self.eps_len = 1e-10 * scale
+        self.eps_area = 1e-10 * scale * scale
+        d_out = self.eb - self.v
+        d_in = self.v[self.prev] - self.v
+        self.turn = _cross(self.v - self.v[self.prev], d_out)
+        self.wedge_out, self.wedge_in = d_out, d_in
+
+    def reflex(self) -> np.ndarray:
+        """Indices of vertices where the interior angle exceeds 180 degrees."""
+        return np.flatnonzero(self.turn < -self.eps_area)
+
+    @staticmethod
+    def _in_wedge(d, w_out, w_in, tol=1e-9):
+        """Whether ``d`` lies in the closed wedges swept CCW from ``w_out`` to ``w_in``."""
+        base = np.arctan2(w_out[..., 1], w_out[..., 0])
+        span = np.mod(np.arctan2(w_in[..., 1], w_in[..., 0]) - base, _TWO_PI)
+        span = np.where(span < tol, _TWO_PI, span)  # a zero-width spike of P: all around
+        ang = np.mod(np.arctan2(d[..., 1], d[..., 0]) - base, _TWO_PI)
+        ang = np.where(ang > _TWO_PI - tol, 0.0, ang)
+        return ang <= span + tol
+
+    def visible(self, p, q, wp=None, wq=None) -> np.ndarray:
+        """Whether segments ``p -> q`` lie in the closed region.
+
+        ``wp``/``wq`` are ``(out, in)`` wedge directions at the ends, or None for
+        ends inside the region.
+        """
+        out = np.empty(len(p), bool)
+        chunk = max(1, 400_000 // max(len(self.v), 1))
+        for lo in range(0, len(p), chunk):
+            sl = slice(lo, lo + chunk)
+            out[sl] = self._visible(p[sl], q[sl],
+                                    None if wp is None else (wp[0][sl], wp[1][sl]),
+                                    None if wq is None else (wq[0][sl], wq[1][sl]))
+        return out
+
+    def _visible(self, p, q, wp, wq):
+        d = q - p
+        ok = np.ones(len(p), bool)
+        if wp is not None:
+            ok &= self._in_wedge(d, *wp) | (np.hypot(d[:, 0], d[:, 1]) <= self.eps_len)
+        if wq is not None:
+            ok &= self._in_wedge(-d, *wq) | (np.hypot(d[:, 0], d[:, 1]) <= self.eps_len)
+        a, b = self.ea[None], self.eb[None]
+        P, Q, D = p[:, None], q[:, None], d[:, None]
+        e = b - a
+        o1 = _cross(D, a - P)
+        o2 = _cross(D, b - P)
+        o3 = _cross(e, P - a)
+        o4 = _cross(e, Q - a)
+        eps = self.eps_area
+        proper = (((o1 > eps) & (o2 < -eps)) | ((o1 < -eps) & (o2 > eps))) & (
+            ((o3 > eps) & (o4 < -eps)) | ((o3 < -eps) & (o4 > eps)))
+        ok &= ~proper.any(axis=1)
+        # boundary vertices the segment passes through: it must stay inside there
+        dd = np.maximum((d * d).sum(axis=1), TINY)[:, None]
+        s = ((a - P) * D).sum(axis=2) / dd
+        on = (np.abs(o1) <= eps) & (s > 1e-9) & (s < 1 - 1e-9)
+        si, vi = np.nonzero(on & ok[:, None])
+        if len(si):
+            dv = d[si]
+            good = (self._in_wedge(dv, self.wedge_out[vi], self.wedge_in[vi])
+                    & self._in_wedge(-dv, self.wedge_out[vi], self.wedge_in[vi]))
+            ok[si[~good]] = False
+        # the midpoint is inside (even-odd) or on the boundary
+        m = 0.5 * (p + q)
+        my = m[:, 1][:, None]
+        ay, by = a[..., 1], b[..., 1]
+        up = (ay <= my) != (by <= my)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            xi = a[..., 0] + (my - ay) * (b[..., 0] - a[..., 0]) / (by - ay)
+        inside = (up & (m[:, 0][:, None] < xi)).sum(axis=1) % 2 == 1
+        el2 = np.maximum((e * e).sum(axis=2), TINY)
+        t = np.clip(((m[:, None] - a) * e).sum(axis=2) / el2, 0.0, 1.0)
+        near = np.hypot(*(a + t[..., None] * e - m[:, None]).transpose(2, 0, 1))
+        ok &= inside | (near.min(axis=1) <= self.eps_len)
+        return ok
+
+
+class _Source:
+    """The contact chain C0: clamped projections, arc-length positions."""
+
+    def __init__(self, c0, region: _Region, wedges, agrees: bool):
+        self.a = c0[:-1]
+        self.b = c0[1:]
+        self.pts = c0
+        seg = np.hypot(*(self.b - self.a).T)
+        self.sigma = np.concatenate([[0.0], np.cumsum(seg)])  # arc length at each C0 vertex
+        self.region = region
+        self.vertex_wedges = wedges  # (out, in) at each C0 vertex, in P's orientation
+        self.agrees = agrees  # C0 runs along P's boundary orientation (P on its left)
+
+    def direct(self, x, wx):
+        """Straight distance from ``x`` to the nearest visible point of C0.
+
+        Returns (dist, foot, sigma) with +inf where no point of C0 is visible.
+        """
+        n, k = len(x), len(self.a)
+        e = self.b - self.a
+        el2 = np.maximum((e * e).sum(axis=1), TINY)
+        s = np.clip(((x[:, None] - self.a[None]) * e[None]).sum(axis=2) / el2, 0.0, 1.0)
+        foot = self.a[None] + s[..., None] * e[None]
+        # snap to the vertices so that feet at a vertex are that vertex exactly
+        at_a = s <= 1e-12
+        at_b = s >= 1 - 1e-12
+        foot = np.where(at_a[..., None], self.a[None], foot)
+        foot = np.where(at_b[..., None], self.b[None], foot)
+        dist = np.hypot(*(foot - x[:, None]).transpose(2, 0, 1))
+        # the wedge at the foot: the edge's inner half-plane, or the vertex's wedge
+        wo = np.broadcast_to((e if self.agrees else -e)[None], (n, k, 2)).copy()
+        wi = -wo
+        vo, vi = self.vertex_wedges
+        wo = np.where(at_a[..., None], vo[None, :-1], wo)
+        wi = np.where(at_a[..., None], vi[None, :-1], wi)
+        wo = np.where(at_b[..., None], vo[None, 1:], wo)
+        wi = np.where(at_b[..., None], vi[None, 1:], wi)
+        order = np.argsort(dist, axis=1)
+        best = np.full(n, np.inf)
+        best_foot = np.zeros((n, 2))
+        best_sigma = np.zeros(n)
+        pending = np.arange(n)
+        seg_len = self.sigma[1:] - self.sigma[:-1]
+        for col in range(k):  # nearest candidates first; most points stop at the first
+            if not len(pending):
+                break
+            j = order[pending, col]
+            f = foot[pending, j]
+            vis = self.region.visible(
+                x[pending], f,
+                None if wx is None else (wx[0][pending], wx[1][pending]),
+                (wo[pending, j], wi[pending, j]))
+            hit = pending[vis]
+            jh = j[vis]
+            best[hit] = dist[hit, jh]
+            best_foot[hit] = foot[hit, jh]
+            best_sigma[hit] = self.sigma[jh] + s[hit, jh] * seg_len[jh]
+            best_sigma[hit] = np.where(at_b[hit, jh], self.sigma[jh + 1], best_sigma[hit])
+            best_sigma[hit] = np.where(at_a[hit, jh], self.sigma[jh], best_sigma[hit])
+            pending = pending[~vis]
+        return best, best_foot, best_sigma
+
+
+class _Field:
+    """Geodesic distance to C0 inside P, with the shortest paths."""
+
+    def __init__(self, region: _Region, source: _Source, nodes):
+        self.region, self.source = region, source
+        self.nodes = nodes  # region vertex indices of the reflex vertices
+        pts = region.v[nodes]
+        wn = (region.wedge_out[nodes], region.wedge_in[nodes])
+        d0, self.node_foot, self.node_sigma = source.direct(pts, wn)
+        r = len(nodes)
+        graph = np.zeros((r + 1, r + 1))
+        graph[0, 1:] = np.where(np.isfinite(d0), np.maximum(d0, TINY), 0.0)
+        if r > 1:
+            i, j = np.triu_indices(r, 1)
+            vis = region.visible(pts[i], pts[j], (wn[0][i], wn[1][i]), (wn[0][j], wn[1][j]))
+            i, j = i[vis], j[vis]
+            w = np.maximum(np.hypot(*(pts[i] - pts[j]).T), TINY)
+            graph[i + 1, j + 1] = w
+            graph[j + 1, i + 1] = w
+        dist, pred = dijkstra(graph, directed=True, indices=0, return_predecessors=True)
+        self.dist = dist[1:]
+        self.pred = pred[1:] - 1  # -1: straight from C0
+        self.pts = pts
+
+    def query(self, x, wx):
+        """(dist, via, foot, sigma) of points ``x``; ``via`` is the last reflex node or -1."""
+        dist, foot, sigma = self.source.direct(x, wx)
+        via = np.full(len(x), -1)
+        r = len(self.nodes)
+        if r:
+            i = np.repeat(np.arange(len(x)), r)
+            j = np.tile(np.arange(r), len(x))
+            keep = np.isfinite(self.dist[j])
+            i, j = i[keep], j[keep]
+            vis = self.region.visible(
+                x[i], self.pts[j], None if wx is None else (wx[0][i], wx[1][i]),
+                (self.region.wedge_out[self.nodes[j]], self.region.wedge_in[self.nodes[j]]))
+            i, j = i[vis], j[vis]
+            total = np.hypot(*(x[i] - self.pts[j]).T) + self.dist[j]
+            best = np.full((len(x), r), np.inf)
+            best[i, j] = total
+            k = np.argmin(best, axis=1)
+            bk = best[np.arange(len(x)), k]
+            better = bk < dist - 1e-12 * self.region.scale
+            dist = np.where(better, bk, dist)
+            via = np.where(better, k, -1)
+            # the foot and sigma of a bent path are those of its first node
+            first = via.copy()
+            for _ in range(r):
+                step = (first >= 0) & (self.pred[np.maximum(first, 0)] >= 0)
+                if not step.any():
+                    break
+                first = np.where(step, self.pred[np.maximum(first, 0)], first)
+            foot = np.where(better[:, None], self.node_foot[np.maximum(first, 0)], foot)
+            sigma = np.where(better, self.node_sigma[np.maximum(first, 0)], sigma)
+        return dist, via, foot, sigma
+
+    def path(self, x, via, foot):
+        """The shortest path of one point: [foot, bends..., x]."""
+        bends = []
+        k = int(via)
+        while k >= 0:
+            bends.append(self.pts[k])
+            k = int(self.pred[k])
+        return np.vstack([foot[None], np.array(bends[::-1]).reshape(-1, 2), x[None]])
+
+
+def _densify(chain, spacing):
+    """The open polyline with every edge split into pieces no longer than ``spacing``."""
+    d = np.diff(chain, axis=0)
+    pieces = np.maximum(1, np.ceil(np.hypot(d[:, 0], d[:, 1]) / spacing).astype(np.int64))
+    start = np.repeat(np.arange(len(d)), pieces)
+    frac = (np.arange(pieces.sum()) - np.repeat(np.cumsum(pieces) - pieces, pieces))
+    frac = frac / np.repeat(pieces, pieces)
+    return np.vstack([chain[start] + frac[:, None] * d[start], chain[-1:]])
+
+
+def geodesic(c1, c0, closed: bool = False, spacing: float | None = None,
+             density: float = 1.0) -> GrowthPaths:
+    """Geodesic growing paths of one part (see the module notes).
+
+    Parameters
+    ----------
+    c1 : (n1 + 2, 2) float64
+        The free chain from ``v_I0`` to ``v_I1`` (for ``closed``: the cut
+        chain of a part around the whole core, as :mod:`.decompose` gives it).
+    c0 : (n0 + 2, 2) float64
+        The contact chain (for ``closed``: the core ring, closed).
+    closed : bool
+        The part surrounds the core: grow from the whole core outline.
+    spacing : float, optional
+        Longest C1 edge after densification (default: ``DEFAULT_SPACING``
+        times the part's size, divided by ``density``).
+    density : float
+        How much denser than the default C1 is sampled (when ``spacing`` is
+        not given).
+
+    Returns
+    -------
+    GrowthPaths
+        With ``radii``: each knot's arc length from C0; ``closed`` set for a
+        part around the core (its vertices replace the whole core ring).
+
+    Examples
+    --------
+    A square part on a straight contact chain grows as a rectangle:
+
+    >>> c0 = np.array([[0.0, 0.0], [2.0, 0.0]])
+    >>> c1 = np.array([[0.0, 0.0], [0.0, 1.0], [2.0, 1.0], [2.0, 0.0]])
+    >>> g = geodesic(c1, c0)
+    >>> float(g.radii.max())
+    1.0
+    """
+    c1 = np.asarray(c1, np.float64)
+    c0 = np.asarray(c0, np.float64)
+    if closed:
+        same_cut = not np.array_equal(c1[1], c1[-2]) or len(c1) < 4
+        outer = c1[:-1] if same_cut else c1[1:-2]
+        core = c0[:-1]
+        rings = [outer, core[::-1]]  # interior on the left: outer CCW, core as a hole
+        if _area(outer) < 0:
+            rings = [outer[::-1], core]
+    else:
+        ring = np.concatenate([c1, c0[-2:0:-1]])
+        rings = [ring if _area(ring) >= 0 else ring[::-1]]
+    scale = scale_of(*rings)
+    spacing = DEFAULT_SPACING * scale / density if spacing is None else float(spacing)
+    region = _Region(rings, scale)
+
+    # wedges at C0's vertices, in the region's orientation
+    c0_idx = _locate(region.v, c0)
+    c0_agrees = bool(region.next[c0_idx[0]] == c0_idx[1])
+    source = _Source(c0, region, (region.wedge_out[c0_idx], region.wedge_in[c0_idx]), c0_agrees)
+    on_c0 = np.zeros(len(region.v), bool)
+    on_c0[c0_idx] = True
+    nodes = region.reflex()
+    nodes = nodes[~on_c0[nodes]]
+    field = _Field(region, source, nodes)
+
+    if closed:
+        chain = np.vstack([outer, outer[:1]])
+    else:
+        chain = c1
+    dense = _densify(chain, spacing)
+    moving = dense[:-1] if closed else dense[1:-1]
+    agrees = _chain_agrees(region, dense)
+    wx = _chain_wedges(region, dense, closed, agrees)
+    dist, via, foot, sigma = field.query(moving, wx)
+    if not np.all(np.isfinite(dist)):  # a point the source cannot reach: should not happen
+        dist = np.where(np.isfinite(dist), dist, 0.0)
+    paths = [field.path(moving[i], via[i], foot[i]) for i in range(len(moving))]
+    radii = [_arc(p) for p in paths]
+
+    # the C0 vertices no path starts at get one of their own
+    total = source.sigma[-1]
+    ext_sigma = np.concatenate([[0.0], sigma, [total]]) if not closed else \
+        np.concatenate([sigma, [total]])
+    if closed:
+        ext_sigma = _unwrap(ext_sigma, total)
+    ext_pts = dense if not closed else np.vstack([moving, moving[:1]])
+    first_moving = 1 if not closed else 0
+    js = np.arange(1, len(c0) - 1) if not closed else np.arange(0, len(c0) - 1)
+    inserts = _insert_c0_vertices(field, source, js, ext_pts, ext_sigma, agrees, closed)
+    order = []  # (position among the moving vertices, s, path, radii)
+    for i in range(len(moving)):
+        order.append((i, -1.0, paths[i], radii[i]))
+    for gap, s, path, rad in inserts:
+        order.append((gap - first_moving, s, path, rad))
+    order.sort(key=lambda it: (it[0], it[1]))
+    shared = _share_knots([o[2] for o in order], [o[3] for o in order], scale)
+    return _pad(*shared, closed)
+
+
+def _area(ring) -> float:
+    x, y = ring[:, 0], ring[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+
+
+def _locate(points, query):
+    """Index in ``points`` of each query point (they are vertices of the region)."""
+    d = np.hypot(*(points[None] - query[:, None]).transpose(2, 0, 1))
+    return np.argmin(d, axis=1)
+
+
+def _chain_wedges(region: _Region, dense, closed, agrees):
+    """(out, in) interior wedges at the moving points of the densified chain."""
+    pts = dense[:-1] if closed else dense[1:-1]
+    idx = _locate(region.v, pts)
+    at_vertex = np.hypot(*(region.v[idx] - pts).T) <= region.eps_len
+    prev = dense[:-2] if not closed else np.vstack([dense[-2:-1], dense[:-2]])
+    nxt = dense[2:] if not closed else dense[1:]
+    # on an edge: the half-plane to the left of the chain's direction in the region
+    fwd = nxt - pts
+    back = prev - pts
+    wo = np.where(at_vertex[:, None], region.wedge_out[idx], fwd)
+    wi = np.where(at_vertex[:, None], region.wedge_in[idx], back)
+    # the chain may run against the region's orientation: then its wedge is mirrored
+    if not agrees:
+        wo2 = np.where(at_vertex[:, None], wo, back)
+        wi2 = np.where(at_vertex[:, None], wi, fwd)
+        wo, wi = wo2, wi2
+    return wo, wi
+
+
+def _chain_agrees(region: _Region, dense) -> bool:
+    """Whether the chain runs in the region's boundary direction (interior on its left)."""
+    a = _locate(region.v, dense[:1])[0]
+    for k in range(1, len(dense)):
+        b = _locate(region.v, dense[k:k + 1])[0]
+        if np.hypot(*(region.v[b] - dense[k])) <= region.eps_len and b != a:
+            return bool(region.next[a] == b)
+    return True
+
+
+def _arc(path):
+    seg = np.hypot(*np.diff(path, axis=0).T)
+    return np.concatenate([[0.0], np.cumsum(seg)])
+
+
+def _unwrap(sigma, total):
+    out = sigma.copy()
+    for k in range(1, len(out)):
+        while out[k] < out[k - 1] - 0.5 * total:
+            out[k] += total
+    return out
+
+
+def _insert_c0_vertices(field: _Field, source: _Source, js, ext_pts, ext_sigma, agrees, closed):
+    """Paths for the C0 vertices ``js`` that no path starts at.
+
+    Returns (gap, s, path, radii): the new vertex goes between ``ext_pts[gap]``
+    and ``ext_pts[gap + 1]``, at parameter ``s`` along that segment.
+    """
+    eps = 1e-9 * max(source.sigma[-1], TINY)
+    run = np.maximum.accumulate(ext_sigma)
+    out = []
+    want = source.sigma[js]
+    covered = np.abs(ext_sigma[None, :] - want[:, None]).min(axis=1) <= eps
+    js, want = js[~covered], want[~covered]
+    if not len(js):
+        return out
+    gap = np.clip(np.searchsorted(run, want, side="left") - 1, 0, len(ext_pts) - 2)
+    lo = np.zeros(len(js))
+    hi = np.ones(len(js))
+    a, b = ext_pts[gap], ext_pts[gap + 1]
+    d = b - a
+    wedge = (d, -d) if agrees else (-d, d)  # the chain's inner half-plane
+    exact = np.zeros(len(js), bool)
+    s_exact = np.zeros(len(js))
+    for _ in range(_BISECTIONS):
+        act = np.flatnonzero(~exact)
+        if not len(act):
+            break
+        mid = 0.5 * (lo[act] + hi[act])
+        x = a[act] + mid[:, None] * d[act]
+        _, _, _, sig = field.query(x, (wedge[0][act], wedge[1][act]))
+        if closed:
+            sig = np.where(sig < ext_sigma[gap[act]] - 0.5 * source.sigma[-1],
+                           sig + source.sigma[-1], sig)
+        hit = np.abs(sig - want[act]) <= eps
+        s_exact[act[hit]] = mid[hit]
+        exact[act[hit]] = True
+        below = sig < want[act]
+        lo[act] = np.where(below, mid, lo[act])
+        hi[act] = np.where(below, hi[act], mid)
+    s = np.where(exact, s_exact, hi)
+    x = a + s[:, None] * (b - a)
+    dist, via, foot, sig = field.query(x, wedge)
+    c0_pts = source.pts[js]
+    for k in range(len(js)):
+        if exact[k]:
+            path = field.path(x[k], via[k], c0_pts[k])
+            rad = _arc(path)
+        else:
+            path = np.vstack([c0_pts[k], x[k]])
+            rad = np.array([0.0, dist[k] if np.isfinite(dist[k]) else
+                            float(np.hypot(*(x[k] - c0_pts[k])))])
+        out.append((int(gap[k]), float(s[k]), path, rad))
+    return out
+
+
+def _share_knots(paths, radii, scale):
+    """Give collinear segments from one anchor the same knots.
+
+    Vertices whose paths leave the same point in the same direction (points
+    of a C1 edge that runs straight away from their foot or bend) are stacked
+    while the front is behind them. Stacked vertices must be equal to the
+    last bit, or a frame holds zigzags of rounding size that GEOS rightly
+    calls invalid: so every segment gets as knots the ends of the other
+    segments that leave its start in its direction and end before it does,
+    and all of them interpolate between the same points at the same radii.
+    """
+    groups = {}
+    q = 1e-9 * scale
+    for i, p in enumerate(paths):
+        d = np.diff(p, axis=0)
+        ang = np.arctan2(d[:, 1], d[:, 0])
+        for k in range(len(d)):
+            if abs(d[k, 0]) + abs(d[k, 1]) <= q:
+                continue
+            key = (round(p[k, 0] / q), round(p[k, 1] / q), round(float(ang[k]) * 1e9))
+            groups.setdefault(key, []).append((i, k))
+    extra = {}  # (path, segment) -> [(radius, point)]
+    for members in groups.values():
+        if len(members) < 2:
+            continue
+        ends = [(radii[i][k + 1], paths[i][k + 1]) for i, k in members]
+        for i, k in members:
+            r0, r1 = radii[i][k], radii[i][k + 1]
+            inner = [(r, pt) for r, pt in ends if r0 < r < r1]
+            if inner:
+                extra.setdefault((i, k), []).extend(inner)
+    if not extra:
+        return paths, radii
+    for i in {i for i, _ in extra}:
+        pts, rad = [paths[i][:1]], [radii[i][:1]]
+        for k in range(len(paths[i]) - 1):
+            more = sorted(extra.get((i, k), []), key=lambda e: e[0])
+            uniq = []
+            for r, pt in more:
+                if not uniq or r > uniq[-1][0]:
+                    uniq.append((r, pt))
+            if uniq:
+                pts.append(np.array([pt for _, pt in uniq]))
+                rad.append(np.array([r for r, _ in uniq]))
+            pts.append(paths[i][k + 1:k + 2])
+            rad.append(radii[i][k + 1:k + 2])
+        paths[i] = np.vstack(pts)
+        radii[i] = np.concatenate(rad)
+    return paths, radii
+
+
+def _pad(paths, radii, closed) -> GrowthPaths:
+    """Padded GrowthPaths; zero-length steps dropped so knot radii increase."""
+    clean_p, clean_r = [], []
+    for p, r in zip(paths, radii):
+        keep = np.concatenate([[True], np.diff(r) > 0])
+        p, r = p[keep], r[keep]
+        if len(p) == 1:
+            p, r = np.vstack([p, p]), np.array([0.0, 0.0])
+        clean_p.append(p)
+        clean_r.append(r)
+    n = len(clean_p)
+    k = max([2] + [len(p) for p in clean_p])
+    pts = np.empty((n, k, 2))
+    rad = np.empty((n, k))
+    counts = np.empty(n, np.int64)
+    for i, (p, r) in enumerate(zip(clean_p, clean_r)):
+        c = len(p)
+        pts[i, :c], pts[i, c:] = p, p[-1]
+        rad[i, :c], rad[i, c:] = r, r[-1]
+        counts[i] = c
+    if n == 0:
+        pts, rad = np.zeros((0, 2, 2)), np.zeros((0, 2))
+    return GrowthPaths(pts, counts, radii=rad, closed=closed)
