@@ -243,6 +243,15 @@ class _Field:
         self.dist = dist[1:]
         self.pred = pred[1:] - 1  # -1: straight from C0
         self.pts = pts
+        # the first node of each node's path (the one that sees C0)
+        root = np.arange(r)
+        for _ in range(r):
+            up = self.pred[root]
+            step = up >= 0
+            if not step.any():
+                break
+            root = np.where(step, up, root)
+        self.root = root
 
     def query(self, x, wx):
         """(dist, via, foot, sigma) of points ``x``; ``via`` is the last reflex node or -1."""
@@ -250,31 +259,27 @@ class _Field:
         via = np.full(len(x), -1)
         r = len(self.nodes)
         if r:
-            i = np.repeat(np.arange(len(x)), r)
-            j = np.tile(np.arange(r), len(x))
-            keep = np.isfinite(self.dist[j])
-            i, j = i[keep], j[keep]
-            vis = self.region.visible(
-                x[i], self.pts[j], None if wx is None else (wx[0][i], wx[1][i]),
-                (self.region.wedge_out[self.nodes[j]], self.region.wedge_in[self.nodes[j]]))
-            i, j = i[vis], j[vis]
-            total = np.hypot(*(x[i] - self.pts[j]).T) + self.dist[j]
+            # a bent path via node u is |x - u| + D(u) long: only nodes that
+            # could beat the straight distance need a visibility test
+            lb = np.hypot(x[:, None, 0] - self.pts[None, :, 0],
+                          x[:, None, 1] - self.pts[None, :, 1]) + self.dist[None, :]
+            i, j = np.nonzero(lb < (dist - 1e-12 * self.region.scale)[:, None])
+            if len(i):
+                vis = self.region.visible(
+                    x[i], self.pts[j], None if wx is None else (wx[0][i], wx[1][i]),
+                    (self.region.wedge_out[self.nodes[j]], self.region.wedge_in[self.nodes[j]]))
+                i, j = i[vis], j[vis]
             best = np.full((len(x), r), np.inf)
-            best[i, j] = total
+            best[i, j] = lb[i, j]
             k = np.argmin(best, axis=1)
             bk = best[np.arange(len(x)), k]
             better = bk < dist - 1e-12 * self.region.scale
             dist = np.where(better, bk, dist)
             via = np.where(better, k, -1)
             # the foot and sigma of a bent path are those of its first node
-            first = via.copy()
-            for _ in range(r):
-                step = (first >= 0) & (self.pred[np.maximum(first, 0)] >= 0)
-                if not step.any():
-                    break
-                first = np.where(step, self.pred[np.maximum(first, 0)], first)
-            foot = np.where(better[:, None], self.node_foot[np.maximum(first, 0)], foot)
-            sigma = np.where(better, self.node_sigma[np.maximum(first, 0)], sigma)
+            first = self.root[np.maximum(via, 0)]
+            foot = np.where(better[:, None], self.node_foot[first], foot)
+            sigma = np.where(better, self.node_sigma[first], sigma)
         return dist, via, foot, sigma
 
     def path(self, x, via, foot):
@@ -382,14 +387,17 @@ def geodesic(c1, c0, closed: bool = False, spacing: float | None = None,
     ext_pts = dense if not closed else np.vstack([moving, moving[:1]])
     first_moving = 1 if not closed else 0
     js = np.arange(1, len(c0) - 1) if not closed else np.arange(0, len(c0) - 1)
-    inserts = _insert_c0_vertices(field, source, js, ext_pts, ext_sigma, agrees, closed)
-    order = []  # (position among the moving vertices, s, path, radii)
-    for i in range(len(moving)):
-        order.append((i, -1.0, paths[i], radii[i]))
-    for gap, s, path, rad in inserts:
-        order.append((gap - first_moving, s, path, rad))
-    order.sort(key=lambda it: (it[0], it[1]))
-    shared = _share_knots([o[2] for o in order], [o[3] for o in order], scale)
+    reflex = region.turn[c0_idx] < -region.eps_area
+    exact, riders = _insert_c0_vertices(field, source, js, ext_pts, ext_sigma, agrees, closed,
+                                        reflex)
+    # entries in front order: (key, sigma of the foot, path, radii); a key is
+    # a position along the extended chain, inserts sit inside their gap
+    entries = [(i + first_moving, sigma[i], paths[i], radii[i]) for i in range(len(moving))]
+    entries += [(gap + frac, sig, path, rad) for gap, frac, sig, path, rad in exact]
+    entries += [(gap + frac, sig, None, j) for gap, frac, sig, j in riders]
+    entries.sort(key=lambda e: (e[0], e[1]))
+    order = _resolve_riders(entries, source, closed)
+    shared = _share_knots([o[0] for o in order], [o[1] for o in order], scale)
     return _pad(*shared, closed)
 
 
@@ -447,30 +455,38 @@ def _unwrap(sigma, total):
     return out
 
 
-def _insert_c0_vertices(field: _Field, source: _Source, js, ext_pts, ext_sigma, agrees, closed):
-    """Paths for the C0 vertices ``js`` that no path starts at.
+def _insert_c0_vertices(field: _Field, source: _Source, js, ext_pts, ext_sigma, agrees, closed,
+                        reflex):
+    """Where the C0 vertices ``js`` that no path starts at join the front.
 
-    Returns (gap, s, path, radii): the new vertex goes between ``ext_pts[gap]``
-    and ``ext_pts[gap + 1]``, at parameter ``s`` along that segment.
+    Returns ``exact``: (gap, frac, sigma, path, radii) and ``riders``:
+    (gap, frac, sigma, j). The new vertex goes between ``ext_pts[gap]`` and
+    ``ext_pts[gap + 1]``, ``frac`` of the way in foot position along C0.
+
+    - A reflex corner of P (``reflex[j]``) has a fan of points whose nearest
+      source point is the corner itself: the point of C1 where the feet pass
+      over it lies in that fan (found by bisection along C1), and its own
+      shortest path starts at the corner.
+    - At a convex (or flat) corner the feet jump over it: its vertex is a
+      *rider* (:func:`_resolve_riders`).
     """
     eps = 1e-9 * max(source.sigma[-1], TINY)
     run = np.maximum.accumulate(ext_sigma)
-    out = []
     want = source.sigma[js]
     covered = np.abs(ext_sigma[None, :] - want[:, None]).min(axis=1) <= eps
     js, want = js[~covered], want[~covered]
     if not len(js):
-        return out
+        return [], []
     gap = np.clip(np.searchsorted(run, want, side="left") - 1, 0, len(ext_pts) - 2)
-    lo = np.zeros(len(js))
-    hi = np.ones(len(js))
     a, b = ext_pts[gap], ext_pts[gap + 1]
     d = b - a
     wedge = (d, -d) if agrees else (-d, d)  # the chain's inner half-plane
-    exact = np.zeros(len(js), bool)
-    s_exact = np.zeros(len(js))
+    found = np.zeros(len(js), bool)
+    s_found = np.zeros(len(js))
+    lo, hi = np.zeros(len(js)), np.ones(len(js))
+    searching = reflex[js].copy()
     for _ in range(_BISECTIONS):
-        act = np.flatnonzero(~exact)
+        act = np.flatnonzero(searching & ~found)
         if not len(act):
             break
         mid = 0.5 * (lo[act] + hi[act])
@@ -480,53 +496,120 @@ def _insert_c0_vertices(field: _Field, source: _Source, js, ext_pts, ext_sigma, 
             sig = np.where(sig < ext_sigma[gap[act]] - 0.5 * source.sigma[-1],
                            sig + source.sigma[-1], sig)
         hit = np.abs(sig - want[act]) <= eps
-        s_exact[act[hit]] = mid[hit]
-        exact[act[hit]] = True
+        s_found[act[hit]] = mid[hit]
+        found[act[hit]] = True
         below = sig < want[act]
         lo[act] = np.where(below, mid, lo[act])
         hi[act] = np.where(below, hi[act], mid)
-    s = np.where(exact, s_exact, hi)
-    x = a + s[:, None] * (b - a)
-    dist, via, foot, sig = field.query(x, wedge)
-    c0_pts = source.pts[js]
+    span = ext_sigma[gap + 1] - ext_sigma[gap]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        frac = np.where(span > 0, (want - ext_sigma[gap]) / span, 0.5)
+    frac = np.clip(frac, 1e-9, 1 - 1e-9)
+    exact, riders = [], []
     for k in range(len(js)):
-        if exact[k]:
-            path = field.path(x[k], via[k], c0_pts[k])
-            rad = _arc(path)
+        if found[k]:
+            x = a[k] + s_found[k] * d[k]
+            _, via, _, _ = field.query(x[None], (wedge[0][k:k + 1], wedge[1][k:k + 1]))
+            path = field.path(x, via[0], source.pts[js[k]])
+            exact.append((int(gap[k]), float(frac[k]), float(want[k]), path, _arc(path)))
         else:
-            path = np.vstack([c0_pts[k], x[k]])
-            rad = np.array([0.0, dist[k] if np.isfinite(dist[k]) else
-                            float(np.hypot(*(x[k] - c0_pts[k])))])
-        out.append((int(gap[k]), float(s[k]), path, rad))
-    return out
+            riders.append((int(gap[k]), float(frac[k]), float(want[k]), int(js[k])))
+    return exact, riders
+
+
+def _resolve_riders(entries, source: _Source, closed):
+    """Paths for the riders among ``entries`` (those whose path is None).
+
+    A rider is a convex C0 corner that no shortest path starts at. Its vertex
+    slides along C0 to the foot of the nearer of its two neighbours on the
+    front (the entries with paths before and after its run of riders, nearer
+    by foot position along C0) in a vanishing instant, and from then on rides
+    that neighbour's path knot for knot, so the two stay stacked exactly. The
+    corner is then cut by the chord between the front's vertices on either
+    side, which stays inside P there: both lie above the two edges' offset
+    lines, a convex region. Returns [(path, radii)] in front order.
+    """
+    n = len(entries)
+    paths = [e[2] for e in entries]
+    radii = [e[3] if e[2] is not None else None for e in entries]
+    sig = [e[1] for e in entries]
+    holders = [i for i in range(n) if paths[i] is not None and radii[i][-1] > 0]
+    joined = set()
+    for i in range(n):
+        if paths[i] is not None:
+            continue
+        j = entries[i][3]
+        left = [h for h in holders if h < i]
+        right = [h for h in holders if h > i]
+        if closed:  # the front is a loop
+            left = left or right[-1:]
+            right = right or left[:1]
+        cand = []
+        if left:
+            cand.append((abs(sig[i] - sig[left[-1]]), left[-1]))
+        if right:
+            cand.append((abs(sig[right[0]] - sig[i]), right[0]))
+        start = source.pts[j]
+        if not cand:  # nothing moves in this part: the corner stays put
+            paths[i], radii[i] = np.vstack([start, start]), np.array([0.0, 0.0])
+            continue
+        h = min(cand)[1]
+        paths[i], radii[i] = _ride_along(paths, radii, h, start, joined)
+    # riders must sit next to the path they ride: move each run's riders to
+    # the side of their holder (a run splits at most once, by foot position)
+    return [(paths[i], radii[i]) for i in range(n)]
+
+
+def _ride_along(paths, radii, i, start, joined):
+    """A path from ``start`` that joins path ``i`` at once and rides it exactly.
+
+    Path ``i`` gets (once: ``joined`` remembers) a knot at a vanishing radius
+    (a millionth of its first step) where riders join it, so all of them
+    interpolate between the same knots from then on.
+    """
+    if i not in joined:
+        p, r = paths[i], radii[i]
+        delta = 1e-6 * r[1]
+        join = p[0] + (delta / r[1]) * (p[1] - p[0])
+        paths[i] = np.vstack([p[:1], join[None], p[1:]])
+        radii[i] = np.concatenate([r[:1], [delta], r[1:]])
+        joined.add(i)
+    return np.vstack([start[None], paths[i][1:]]), radii[i].copy()
 
 
 def _share_knots(paths, radii, scale):
-    """Give collinear segments from one anchor the same knots.
+    """Give segments that are one motion the same knots.
 
-    Vertices whose paths leave the same point in the same direction (points
-    of a C1 edge that runs straight away from their foot or bend) are stacked
-    while the front is behind them. Stacked vertices must be equal to the
-    last bit, or a frame holds zigzags of rounding size that GEOS rightly
-    calls invalid: so every segment gets as knots the ends of the other
-    segments that leave its start in its direction and end before it does,
-    and all of them interpolate between the same points at the same radii.
+    Vertices whose paths run along one line in one direction with the same
+    radius at each point (points of a C1 edge that runs straight away from
+    their foot or bend, riders on their holder) are stacked while the front
+    is behind them. Stacked vertices must be equal to the last bit, or a
+    frame holds zigzags of rounding size that GEOS rightly calls invalid: so
+    every segment gets as knots the ends of the other segments of its motion
+    that end inside its radius range, and all of them interpolate between the
+    same points at the same radii.
     """
     groups = {}
     q = 1e-9 * scale
     for i, p in enumerate(paths):
         d = np.diff(p, axis=0)
-        ang = np.arctan2(d[:, 1], d[:, 0])
+        length = np.hypot(d[:, 0], d[:, 1])
         for k in range(len(d)):
-            if abs(d[k, 0]) + abs(d[k, 1]) <= q:
+            if length[k] <= q:
                 continue
-            key = (round(p[k, 0] / q), round(p[k, 1] / q), round(float(ang[k]) * 1e9))
+            u = d[k] / length[k]
+            # one motion: the same line, direction and radius along it
+            offset = float(u[0] * p[k, 1] - u[1] * p[k, 0])
+            origin = float(radii[i][k] - u @ p[k])
+            key = (round(float(np.arctan2(u[1], u[0])) * 1e9), round(offset / q),
+                   round(origin / q))
             groups.setdefault(key, []).append((i, k))
     extra = {}  # (path, segment) -> [(radius, point)]
     for members in groups.values():
         if len(members) < 2:
             continue
         ends = [(radii[i][k + 1], paths[i][k + 1]) for i, k in members]
+        ends += [(radii[i][k], paths[i][k]) for i, k in members]
         for i, k in members:
             r0, r1 = radii[i][k], radii[i][k + 1]
             inner = [(r, pt) for r, pt in ends if r0 < r < r1]
