@@ -5,22 +5,26 @@
     growmorph inspect FILE.svg
     growmorph compare PAIRS.json --methods perimeter,linear,... --out DIR
 
-SOURCE and TARGET are ``file.svg`` or ``file.svg#id``. Errors print one line
-``growmorph: error: ...`` and exit with status 1 (2 for bad usage);
-``--debug`` shows the traceback instead.
+SOURCE and TARGET are ``file.svg`` or ``file.svg#id``. Every option is
+checked when the command line is read (status 2, with the option named);
+other errors print one line ``growmorph: error: ...`` saying what to do and
+exit with status 1; ``--debug`` shows the traceback instead. An output
+named ``-`` is written to standard output; no output may overwrite an input.
 """
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
 import numpy as np
 
 from . import __version__
-from .api import METHODS, morph
-from .core_increment import core_increment
-from .errors import GrowmorphError
-from .io.svg_in import list_shapes, read_shape
+from . import options as opt
+from .api import morph
+from .errors import GrowmorphError, InvalidOptionError, NoOverlapError, WriteError
+from .io.atomic import check_target, is_stdout, write_text
+from .io.svg_in import list_shapes, parse_source, read_shape
 
 __all__ = ["main"]
 
@@ -51,61 +55,129 @@ def align(source, target, how: str):
     return (target - (lo_t + hi_t) / 2) * k + (lo_s + hi_s) / 2
 
 
-def _write_outputs(m, args, out_svg=None):
+#: The outputs of ``growmorph morph``: attribute, option.
+OUTPUTS = (("output", "-o"), ("gif", "--gif"), ("png", "--png"), ("json", "--json"),
+           ("decomposition", "--decomposition"))
+
+
+def _outputs(args) -> dict:
+    """``{option: path}`` of the outputs asked for."""
+    return {flag: getattr(args, name) for name, flag in OUTPUTS
+            if getattr(args, name, None) not in (None, "")}
+
+
+def check_outputs(outputs: dict, inputs=()):
+    """Refuse, before any work, outputs that cannot be written or that collide.
+
+    ``outputs`` is ``{option: path}``. Each path must be writable (see
+    :func:`growmorph.io.atomic.check_target`: not an input, not a folder,
+    its folder exists); at most one goes to standard output, and no two
+    name the same file.
+    """
+    seen = {}
+    for flag, path in outputs.items():
+        real = check_target(path, inputs)
+        key = real if real == "-" else os.path.normcase(real)
+        if key in seen:
+            what = "standard output" if real == "-" else f"the same file {path}"
+            raise WriteError(f"{seen[key]} and {flag} both write to {what}; "
+                             "give each output its own name")
+        seen[key] = flag
+
+
+def _write_outputs(m, args, inputs=()):
     from .io import morph_json
     from .io.raster import filmstrip_png, write_gif
-    from .io.svg_out import animated_svg, decomposition_svg, write_text
+    from .io.svg_out import animated_svg, decomposition_svg
 
     written = []
-    style = {"fill": args.fill, "stroke": None if args.stroke == "none" else args.stroke}
-    svg_path = out_svg or args.output
-    if svg_path:
+    style = {"fill": args.fill, "stroke": args.stroke}
+    if args.output:
         text = animated_svg(m, frames=args.frames, duration=args.duration, loop=not args.once,
                             pingpong=args.pingpong, size=args.size, precision=args.precision,
                             background=args.background, **style)
-        written.append(write_text(text, svg_path))
+        written.append(write_text(text, args.output, inputs))
     if args.gif:
         written.append(write_gif(m, args.gif, frames=args.frames, duration=args.duration,
                                  size=args.size, loop=not args.once, pingpong=args.pingpong,
-                                 background=args.background or "white", **style))
+                                 background=args.background or "white", inputs=inputs,
+                                 **style))
     if args.png:
-        written.append(filmstrip_png(m, args.png, n=args.png_frames, fill=args.fill))
+        written.append(filmstrip_png(m, args.png, n=args.png_frames, fill=args.fill,
+                                     inputs=inputs))
     if args.json:
-        written.append(morph_json.save(m, args.json))
-    if getattr(args, "decomposition", None) and "decomposition" in m.meta:
+        written.append(morph_json.save(m, args.json, inputs))
+    if getattr(args, "decomposition", None):
+        if "decomposition" not in m.meta:
+            raise GrowmorphError(f"--decomposition: the {m.method} method has no core and "
+                                 "parts to draw; use a core-increment method "
+                                 f"({', '.join(opt.growth_methods())})")
         written.append(write_text(decomposition_svg(m.meta["decomposition"], args.size),
-                                  args.decomposition))
+                                  args.decomposition, inputs))
     return written
 
 
+def _report(written, stream=None):
+    """List the files written: on stdout, or on stderr when stdout carries an output."""
+    if stream is None:
+        stream = sys.stderr if any(is_stdout(p) for p in written) else sys.stdout
+    for path in written:
+        if not is_stdout(path):
+            print(path, file=stream)
+
+
+def warn_uncertified(m, stream=None):
+    """One line on stderr when a morph is known to cross itself (``meta['certified']``)."""
+    if m.meta.get("certified") is not False:
+        return False
+    t = m.meta.get("first_invalid_t")
+    at = f" first at t = {t:.2f}" if t is not None else ""
+    print(f"growmorph: warning: the outline crosses itself{at}; try --method auto, "
+          "--schedule sequential, or move the shapes", file=stream or sys.stderr)
+    return True
+
+
 def _morph_options(args) -> dict:
-    if METHODS[args.method] is not core_increment:  # the baselines take no growth options
+    if args.method not in opt.growth_methods():  # the baselines take no growth options
         return {"method": args.method}
     opts = {"method": args.method, "schedule": args.schedule, "timing": args.timing,
             "interpolation": args.interpolation, "projection_steps": args.projection_steps}
     if args.resample is not None:
-        opts["resample"] = args.resample if args.resample == "auto" else float(args.resample)
+        opts["resample"] = args.resample
     return opts
 
 
 def cmd_morph(args):
-    if not (args.output or args.gif or args.png or args.json):
-        raise GrowmorphError("nothing to write: give -o OUT.svg, --gif, --png or --json")
+    outputs = _outputs(args)
+    if not outputs:
+        raise GrowmorphError("nothing to write: give -o OUT.svg, --gif, --png, --json "
+                             "or --decomposition")
+    inputs = [parse_source(args.source)[0], parse_source(args.target)[0]]
+    check_outputs(outputs, inputs)
+    if args.decomposition and args.method not in opt.growth_methods():
+        raise InvalidOptionError(f"--decomposition: the {args.method} method has no core and "
+                                 "parts to draw; use a core-increment method "
+                                 f"({', '.join(opt.growth_methods())})")
     source = read_shape(args.source, subpath=args.source_subpath, tolerance=args.tolerance)
     target = read_shape(args.target, subpath=args.target_subpath, tolerance=args.tolerance)
     target = align(source, target, args.align)
-    m = morph(source, target, **_morph_options(args))
-    for path in _write_outputs(m, args):
-        print(path)
+    try:
+        m = morph(source, target, **_morph_options(args))
+    except NoOverlapError as err:
+        hint = "; or place the target with --align centre" if args.align == "none" else ""
+        raise NoOverlapError(f"{args.source} and {args.target}: {err}{hint}") from err
+    written = _write_outputs(m, args, inputs)
+    warn_uncertified(m)
+    _report(written)
     return 0
 
 
 def cmd_demo(args):
     from .examples import EXAMPLES, example_pair
-    from .io.svg_out import static_svg, write_text
+    from .io.svg_out import static_svg
 
     out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    _make_folder(out)
     names = sorted(EXAMPLES) if args.example == "all" else [args.example]
     for name in names:
         source, target = example_pair(name)
@@ -120,9 +192,22 @@ def cmd_demo(args):
         args.json = None
         args.decomposition = out / f"{name}-decomposition.svg"
         print(f"{name}: {about} ({options['method']} growing)")
-        for path in _write_outputs(m, args):
+        written = _write_outputs(m, args)
+        warn_uncertified(m)
+        for path in written:
             print(f"  {path}")
     return 0
+
+
+def _make_folder(out: Path):
+    """Create an output folder, or say in one line why it cannot be."""
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except FileExistsError as err:
+        raise WriteError(f"cannot write into {out}: it is a file, not a folder; "
+                         "give a folder name with --out") from err
+    except OSError as err:
+        raise WriteError(f"cannot create the folder {out}: {err.strerror or err}") from err
 
 
 def cmd_inspect(args):
@@ -148,20 +233,19 @@ def cmd_compare(args):
     pairs = load_pairs(args.pairs)
     if args.limit:
         pairs = pairs[:args.limit]
-    methods = [m.strip() for m in args.methods.split(",") if m.strip()]
-    unknown = [m for m in methods if m not in METHODS]
-    if unknown:
-        raise GrowmorphError(f"unknown method(s) {unknown}; choose from {sorted(METHODS)}")
-    metrics = None if args.metrics == "all" else args.metrics.split(",")
+    if not pairs:
+        raise GrowmorphError(f"{args.pairs} holds no pairs; add some or give another file")
+    methods = args.methods
+    metrics = None if "all" in args.metrics else args.metrics
     out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    _make_folder(out)
     table = compare(pairs, methods, frames=args.frames, metrics=metrics, workers=args.workers)
     table.to_csv(out / "results.csv")
     summary = table.summary()
-    (out / "summary.md").write_text(
+    write_text(
         f"# Study of {len(pairs)} pairs from {args.pairs}\n\n{args.frames} frames per morph; "
         "pairs_with_crossings is the share of pairs with a proper crossing in an inner "
-        "frame.\n\n" + summary.to_markdown(), encoding="utf-8")
+        "frame.\n\n" + summary.to_markdown(), out / "summary.md", [args.pairs])
     written = [out / "results.csv", out / "summary.md"]
     if "crossing_frames" in table.columns:
         written.append(metric_bars(table, "pairs_with_crossings", out / "crossings.png",
@@ -178,18 +262,60 @@ def cmd_compare(args):
     return 0
 
 
+def _checked(check, *args, **kwargs):
+    """An argparse ``type`` from a check of :mod:`growmorph.options` (bad values: usage errors)."""
+    def convert(text):
+        try:
+            return check(text, *args, **kwargs)
+        except InvalidOptionError as err:
+            msg = str(err)
+            name = args[0] if args else kwargs.get("name", "")
+            if name and msg.startswith(f"{name}: "):
+                msg = msg[len(name) + 2:]  # argparse names the option itself
+            raise argparse.ArgumentTypeError(msg) from err
+    convert.__name__ = getattr(check, "__name__", "value")
+    return convert
+
+
+def _names(known, what):
+    """An argparse ``type`` for a comma-separated list of names from ``known()``."""
+    def convert(text):
+        names = [n.strip() for n in text.split(",") if n.strip()]
+        choices = tuple(known())
+        unknown = [n for n in names if n not in choices]
+        if not names or unknown:
+            raise argparse.ArgumentTypeError(
+                f"unknown {what} {', '.join(map(repr, unknown))}; choose from "
+                f"{', '.join(choices)}" if unknown else f"expected comma-separated {what}s")
+        return names
+    return convert
+
+
+def _metric_groups():
+    from .study.compare import METRICS
+
+    return ("all", *METRICS)
+
+
 def _render_options(p):
-    p.add_argument("--frames", type=int, default=60, help="frames of the animation (default 60)")
-    p.add_argument("--duration", type=float, default=2.0, help="seconds per pass (default 2)")
-    p.add_argument("--size", type=int, default=400, help="picture size in pixels (default 400)")
-    p.add_argument("--fill", default="#3a7bd5", help="fill colour (default #3a7bd5)")
-    p.add_argument("--stroke", default="#1d3d6b", help="outline colour, or 'none'")
-    p.add_argument("--background", default=None, help="background colour (default none/white)")
-    p.add_argument("--precision", type=int, default=1,
-                   help="decimals of SVG coordinates, in pixels (default 1)")
+    p.add_argument("--frames", type=_checked(opt.whole, "frames", 2, 10_000), default=60,
+                   help="frames of the animation, >= 2 (default 60)")
+    p.add_argument("--duration", type=_checked(opt.number, "duration", 0.0, above=True),
+                   default=2.0, help="seconds per pass, > 0 (default 2)")
+    p.add_argument("--size", type=_checked(opt.whole, "size", 1, 8192), default=400,
+                   help="picture size in pixels, 1..8192 (default 400)")
+    p.add_argument("--fill", type=_checked(opt.colour, "fill"), default="#3a7bd5",
+                   help="fill colour: a name, #rrggbb or rgb(r, g, b) (default #3a7bd5)")
+    p.add_argument("--stroke", type=_checked(opt.colour, "stroke", allow_none=True),
+                   default="#1d3d6b", help="outline colour, or 'none' (default #1d3d6b)")
+    p.add_argument("--background", type=_checked(opt.colour, "background", allow_none=True),
+                   default=None, help="background colour (default: none in SVG, white in GIF)")
+    p.add_argument("--precision", type=_checked(opt.whole, "precision", 0, 12), default=1,
+                   help="decimals of SVG coordinates, in pixels, 0..12 (default 1)")
     p.add_argument("--once", action="store_true", help="play once instead of looping")
     p.add_argument("--pingpong", action="store_true", help="play forward, then backward")
-    p.add_argument("--png-frames", type=int, default=7, help="frames in the PNG filmstrip")
+    p.add_argument("--png-frames", type=_checked(opt.whole, "png-frames", 1, 100), default=7,
+                   help="frames in the PNG filmstrip, 1..100 (default 7)")
 
 
 def _parser():
@@ -198,30 +324,34 @@ def _parser():
     ap.add_argument("--version", action="version", version=f"growmorph {__version__}")
     ap.add_argument("--debug", action="store_true", help="show tracebacks of errors")
     sub = ap.add_subparsers(dest="command", required=True)
+    tolerance = _checked(opt.number, "tolerance", 0.0, 0.5, above=True)
+    subpath = _checked(opt.whole, "subpath", 0)
+    default = opt.default_method()
 
-    p = sub.add_parser("morph", help="morph SOURCE into TARGET and write the animation")
+    p = sub.add_parser("morph", help="morph SOURCE into TARGET and write the animation",
+                       description="Outputs named '-' go to standard output.")
     p.add_argument("source", help="file.svg or file.svg#id")
     p.add_argument("target", help="file.svg or file.svg#id")
-    p.add_argument("-o", "--output", help="animated SVG to write")
+    p.add_argument("-o", "--output", help="animated SVG to write ('-': standard output)")
     p.add_argument("--gif", help="animated GIF to write")
     p.add_argument("--png", help="PNG filmstrip to write")
     p.add_argument("--json", help="JSON description of the morph to write")
     p.add_argument("--decomposition", help="SVG of the core and parts to write")
-    p.add_argument("--method", default="perimeter", choices=sorted(METHODS),
-                   help="growing method or baseline (default perimeter); the growth "
-                        "options below apply to perimeter, half-line, projection and auto")
-    p.add_argument("--projection-steps", type=int, default=1, choices=(1, 2))
-    p.add_argument("--schedule", default="simultaneous", choices=("simultaneous", "sequential"))
-    p.add_argument("--timing", default="steps", choices=("steps", "arc"))
-    p.add_argument("--interpolation", default="linear", choices=("linear", "cubic"))
-    p.add_argument("--resample", default=None,
+    p.add_argument("--method", default=default, choices=opt.methods(),
+                   help=f"growing method or baseline (default {default}); the growth "
+                        f"options below apply to {', '.join(opt.growth_methods())}")
+    p.add_argument("--projection-steps", type=int, default=1, choices=opt.PROJECTION_STEPS)
+    p.add_argument("--schedule", default="simultaneous", choices=opt.SCHEDULES)
+    p.add_argument("--timing", default="steps", choices=opt.TIMINGS)
+    p.add_argument("--interpolation", default="linear", choices=opt.INTERPOLATIONS)
+    p.add_argument("--resample", default=None, type=_checked(opt.resample, "resample"),
                    help="subdivide edges longer than this first ('auto': the mean edge)")
-    p.add_argument("--align", default="none", choices=("none", "centre", "bbox"),
+    p.add_argument("--align", default="none", choices=opt.ALIGNS,
                    help="place the target: keep the files' positions (default), "
                         "match centroids, or match bounding boxes")
-    p.add_argument("--source-subpath", type=int, default=None, metavar="K")
-    p.add_argument("--target-subpath", type=int, default=None, metavar="K")
-    p.add_argument("--tolerance", type=float, default=1e-3,
+    p.add_argument("--source-subpath", type=subpath, default=None, metavar="K")
+    p.add_argument("--target-subpath", type=subpath, default=None, metavar="K")
+    p.add_argument("--tolerance", type=tolerance, default=1e-3,
                    help="curve flattening tolerance, relative to the shape (default 0.001)")
     _render_options(p)
     p.set_defaults(func=cmd_morph)
@@ -236,19 +366,21 @@ def _parser():
     p = sub.add_parser("compare", help="run methods on a pairs file and write tables and figures")
     p.add_argument("pairs", help="pairs file: {'pairs': [{'name', 'source', 'target'}, ...]}")
     p.add_argument("--methods", default="perimeter,projection,auto,linear,sederberg",
-                   help="comma-separated method names")
-    p.add_argument("--frames", type=int, default=21)
-    p.add_argument("--metrics", default="all",
+                   type=_names(opt.methods, "method"), help="comma-separated method names")
+    p.add_argument("--frames", type=_checked(opt.whole, "frames", 2, 10_000), default=21)
+    p.add_argument("--metrics", default="all", type=_names(_metric_groups, "metric group"),
                    help="comma-separated metric groups, or 'all' "
                         "(crossings,first_crossing,area,travel,turning,edges,endpoints,containment)")
     p.add_argument("--out", default="study", help="folder for results.csv, summary.md, *.png")
-    p.add_argument("--workers", type=int, default=None, help="processes to run in parallel")
-    p.add_argument("--limit", type=int, default=None, help="only the first N pairs")
+    p.add_argument("--workers", type=_checked(opt.whole, "workers", 1), default=None,
+                   help="processes to run in parallel")
+    p.add_argument("--limit", type=_checked(opt.whole, "limit", 1), default=None,
+                   help="only the first N pairs")
     p.set_defaults(func=cmd_compare)
 
     p = sub.add_parser("inspect", help="list the shapes an SVG file holds")
     p.add_argument("file")
-    p.add_argument("--tolerance", type=float, default=1e-3)
+    p.add_argument("--tolerance", type=tolerance, default=1e-3)
     p.set_defaults(func=cmd_inspect)
     return ap
 
@@ -258,11 +390,19 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     try:
         return args.func(args)
-    except (GrowmorphError, OSError, ValueError, KeyError) as err:
+    except (GrowmorphError, OSError) as err:
         if args.debug:
             raise
-        msg = err.args[0] if isinstance(err, KeyError) and err.args else err
+        msg = err
+        if isinstance(err, OSError) and not isinstance(err, GrowmorphError):
+            msg = f"{err.filename}: {err.strerror}" if err.filename and err.strerror else err
         print(f"growmorph: error: {msg}", file=sys.stderr)
+        return 1
+    except Exception as err:  # a bug, not a user error: say so, in one line
+        if args.debug:
+            raise
+        print(f"growmorph: internal error: {type(err).__name__}: {err} (this is a bug in "
+              "growmorph; run again with --debug and report the traceback)", file=sys.stderr)
         return 1
 
 

@@ -14,6 +14,7 @@ __all__ = [
     "NoOverlapError",
     "SvgError",
     "UnsupportedShapeError",
+    "WriteError",
 ]
 
 
@@ -45,6 +46,11 @@ class UnsupportedShapeError(GrowmorphError):
 
 class InvalidOptionError(GrowmorphError, ValueError):
     """An option has an unknown name or a value out of its range."""
+
+
+class WriteError(GrowmorphError, OSError):
+    """An output file cannot be written: it is an input, a folder, in a
+    missing folder, or the system refused (permissions, a full disk)."""
 
 
 def check_choice(name: str, value, choices):

@@ -31,7 +31,9 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from growmorph.errors import GrowmorphError
+from growmorph import options as opt
+from growmorph.errors import GrowmorphError, InvalidOptionError
+from growmorph.io.atomic import check_target, write_bytes
 
 from .canvas import Canvas
 from .compare import CompareView
@@ -86,6 +88,7 @@ class MainWindow(QMainWindow):
         super().__init__()
         self.model = model or EditorModel()
         self.path = None
+        self.imported = {}  # role -> the SVG file it came from: never written over
         self.setWindowTitle("growmorph editor")
         self.recompute = Recomputer(self.model, self)  # before the views: they redraw after it
         self.canvas = Canvas(self.model)
@@ -111,11 +114,17 @@ class MainWindow(QMainWindow):
         self.banner = QLabel()
         self.banner.setWordWrap(True)
         self.banner.setStyleSheet("color: #a00000")
+        self.dropped = QLabel()  # per-part methods whose part is gone
+        self.dropped.setWordWrap(True)
+        self.dropped.setStyleSheet("color: #8a5a00")
         panel = QVBoxLayout()
         panel.addLayout(form)
-        panel.addWidget(QLabel("parts (shift-click one on the canvas)"))
+        self.parts_label = QLabel("Parts (shift-click one on the canvas):")
+        self.parts_label.setWordWrap(True)
+        panel.addWidget(self.parts_label)
         panel.addWidget(self.parts)
         panel.addWidget(self.part_method)
+        panel.addWidget(self.dropped)
         self.onion = QCheckBox("onion skin")
         self.onion.toggled.connect(self._set_onion)
         panel.addWidget(self.onion)
@@ -138,6 +147,7 @@ class MainWindow(QMainWindow):
         self.timer.timeout.connect(self._tick)
         self.time_label = QLabel()
         self.crossings = QLabel()
+        self.certificate = QLabel()  # "certified", or where the outline first crosses
         timeline = QHBoxLayout()
         self.strip = CrossingStrip()
         track = QVBoxLayout()  # the strip right above the slider, so the marks line up
@@ -149,6 +159,7 @@ class MainWindow(QMainWindow):
         timeline.addLayout(track, 1)
         timeline.addWidget(self.time_label)
         timeline.addWidget(self.crossings)
+        timeline.addWidget(self.certificate)
 
         self.compare = CompareView(self.model)
         self.compare.hide()
@@ -211,6 +222,9 @@ class MainWindow(QMainWindow):
     # -- model -> widgets ----------------------------------------------------------------
     def _on_model(self, what):
         m = self.model
+        if what == "certified":
+            self._show_certificate(m.morph)
+            return
         for name, box in self.combos.items():
             box.blockSignals(True)
             box.setCurrentIndex(max(box.findData(m.options[name]), 0))
@@ -225,10 +239,39 @@ class MainWindow(QMainWindow):
             self.banner.setText("" if err is None else str(err))
             flags = m.crossing_frames() > 0
             self.strip.set_flags(flags if m.morph is not None else [])
-            n = int(flags.sum()) if m.morph is not None else 0
-            self.crossings.setText(f"{n} of 19 frames cross" if m.morph is not None else "")
+            n = int(flags[1:-1].sum()) if m.morph is not None else 0
+            self.crossings.setText(f"{n} of {len(flags) - 2} frames cross"
+                                   if m.morph is not None else "")
+            self._show_certificate(m.morph)
             self.statusBar().showMessage(
                 "ready" if m.morph is not None else (str(err) if err else "import two shapes"))
+
+    def _show_certificate(self, morph):
+        """The validity badge: certified, or the first time the outline crosses itself.
+
+        A certificate not computed yet is computed in the background (it takes
+        longer than the morph); the badge reads "checking..." meanwhile.
+        """
+        meta = morph.meta if morph is not None else {}
+        if self.recompute.certify(morph):
+            self.certificate.setText("checking...")
+            self.certificate.setStyleSheet("color: #777777")
+            self.certificate.setToolTip("checking whether the outline stays simple")
+            return
+        certified = meta.get("certified")
+        if certified is True:
+            self.certificate.setText("certified")
+            self.certificate.setStyleSheet("color: #2a7a2a; font-weight: bold")
+            self.certificate.setToolTip("the outline is simple for every t")
+        elif certified is False:
+            t = meta.get("first_invalid_t")
+            self.certificate.setText("crosses itself" if t is None
+                                     else f"first crossing at t = {t:.2f}")
+            self.certificate.setStyleSheet("color: #d62728; font-weight: bold")
+            self.certificate.setToolTip("the outline crosses itself from this time on")
+        else:
+            self.certificate.setText("")
+            self.certificate.setToolTip("")
 
     def _refresh_parts(self):
         dec = self.model.decomposition
@@ -237,11 +280,18 @@ class MainWindow(QMainWindow):
         self.parts.clear()
         if dec is not None:
             chosen = self.model.morph.meta.get("part_methods", {})
+            own = self.model.part_methods
             for p in dec.parts:
-                self.parts.addItem(f"{p.id}: {p.kind}, {chosen.get(p.id, '?')}")
+                kind = "vanishing" if p.kind == "vanish" else "growing"
+                mark = " (set)" if p.id in own else ""
+                self.parts.addItem(f"{p.id}: {kind}, {chosen.get(p.id, '?')}{mark}")
         self.parts.setCurrentRow(min(row, self.parts.count() - 1))
         self.parts.blockSignals(False)
         self._part_row(self.parts.currentRow())
+        dropped = self.model.dropped_part_methods
+        self.dropped.setText("" if not dropped else "Not applied, their part is gone: "
+                             + "; ".join(c.describe() for c in dropped)
+                             + " (undo brings the part back)")
 
     # -- widgets -> model ----------------------------------------------------------------
     def _option_from(self, name, box):
@@ -263,7 +313,7 @@ class MainWindow(QMainWindow):
     def _part_method_from(self, _index):
         row = self.parts.currentRow()
         if row >= 0:
-            self.model.set_part_method(row, self.part_method.currentData())
+            self._guard(self.model.set_part_method, row, self.part_method.currentData())
 
     def toggle_compare(self, on: bool):
         """Show or hide the same pair morphed by a second method, beside the canvas."""
@@ -295,9 +345,18 @@ class MainWindow(QMainWindow):
             return None
 
     def import_svg(self, role, path):
-        from growmorph.io.svg_in import read_shape
+        from growmorph.io.svg_in import parse_source, read_shape
 
-        return self._guard(lambda: self.model.set_shape(role, read_shape(path)))
+        def load():
+            self.model.set_shape(role, read_shape(path))
+            self.imported[role] = parse_source(path)[0]
+
+        return self._guard(load)
+
+    def inputs(self, keep=None) -> list:
+        """Files an export or a save must not replace: the project and the imported SVGs."""
+        files = [*self.imported.values(), self.path]
+        return [f for f in files if f and f != keep]
 
     def import_dialog(self, role):
         path, _ = QFileDialog.getOpenFileName(self, f"Import {role}", "", "SVG (*.svg)")
@@ -343,9 +402,7 @@ class MainWindow(QMainWindow):
         if self.model.dirty:
             path = autosave_path()
             path.parent.mkdir(parents=True, exist_ok=True)
-            dirty = self.model.dirty
-            self._guard(self.model.save, path)
-            self.model.dirty = dirty  # a recovery copy is not a save
+            self._guard(self.model.write_copy, path)  # a recovery copy is not a save
 
     def closeEvent(self, event):
         if self.model.dirty and not os.environ.get("GROWMORPH_EDITOR_NO_PROMPT"):
@@ -383,26 +440,29 @@ class MainWindow(QMainWindow):
             path, _ = QFileDialog.getSaveFileName(self, "Save project", "untitled.growmorph.json")
             if not path:
                 return None
-        self.path = path
-        saved = self._guard(self.model.save, path)
+        # the project may be saved over itself, never over an imported SVG
+        saved = self._guard(self.model.save, path, self.inputs(keep=self.path))
         if saved is not None:
+            self.path = path
             self._remember(saved)
         return saved
 
     def export(self, kind, path, frames=60):
+        from growmorph.io.atomic import write_text
         from growmorph.io.raster import write_gif
-        from growmorph.io.svg_out import animated_svg, write_text
+        from growmorph.io.svg_out import animated_svg
 
+        inputs = self.inputs()  # an export never replaces the project or an imported SVG
         m = self.model.current_morph()  # never a result still being recomputed
         if m is None:
             self.statusBar().showMessage("nothing to export: " + str(self.model.error or ""))
             return None
         if kind == "svg":
-            return self._guard(write_text, animated_svg(m, frames=frames), path)
+            return self._guard(lambda: write_text(animated_svg(m, frames=frames), path, inputs))
         if kind == "png":
             from growmorph.io.raster import filmstrip_png
 
-            return self._guard(filmstrip_png, m, path, min(frames, 9))
+            return self._guard(lambda: filmstrip_png(m, path, min(frames, 9), inputs=inputs))
         dialog = QProgressDialog("Rendering the GIF...", "Cancel", 0, frames, self)
         dialog.setWindowModality(Qt.WindowModal)
         dialog.setMinimumDuration(300)
@@ -415,7 +475,7 @@ class MainWindow(QMainWindow):
 
         try:
             return self._guard(lambda: write_gif(m, path, frames=frames, progress=False,
-                                                 on_frame=step))
+                                                 on_frame=step, inputs=inputs))
         except _Cancelled:
             self.statusBar().showMessage("export cancelled; nothing was written")
             return None
@@ -428,8 +488,36 @@ class MainWindow(QMainWindow):
             self.export(kind, path)
 
     def screenshot(self, path):
+        """Render the window to a PNG file (through the atomic writer); returns the path.
+
+        Raises
+        ------
+        WriteError
+            The file cannot be written (the message says why).
+        """
+        from PySide6.QtCore import QBuffer, QByteArray, QIODevice
+
+        check_target(path)
+        self.recompute.wait()  # the morph and its certificate, as they will be shown
+        QApplication.processEvents()
         self.canvas.fit()
-        return self.grab().save(str(path))
+        data = QByteArray()
+        buf = QBuffer(data)
+        buf.open(QIODevice.WriteOnly)
+        if not self.grab().save(buf, "PNG"):
+            raise GrowmorphError(f"cannot render the window for {path}")
+        buf.close()
+        return write_bytes(bytes(data.data()), path)
+
+
+def _time(text):
+    """``--time``: a number from 0 to 1 (a later time is refused, not clamped)."""
+    try:
+        return opt.number(text, "time", 0.0, 1.0)
+    except InvalidOptionError as err:
+        raise argparse.ArgumentTypeError(
+            f"expected a time from 0 to 1 (0: the source, 1: the target), got {text!r}"
+        ) from err
 
 
 def main(argv=None) -> int:
@@ -437,15 +525,24 @@ def main(argv=None) -> int:
     ap.add_argument("project", nargs="?", help="a .growmorph.json project to open")
     ap.add_argument("--source", help="SVG for the source shape (file.svg or file.svg#id)")
     ap.add_argument("--target", help="SVG for the target shape")
-    ap.add_argument("--method", help="morph method")
+    ap.add_argument("--method", choices=opt.methods(),
+                    help=f"morph method (default {opt.default_method()})")
     ap.add_argument("--save", help="save the project here, then go on")
-    ap.add_argument("--time", type=float, default=None, help="time to show, 0..1")
+    ap.add_argument("--time", type=_time, default=None, help="time to show, 0..1")
     ap.add_argument("--screenshot", help="render the window to this PNG and exit")
     args = ap.parse_args(argv)
     app = QApplication.instance() or QApplication(sys.argv[:1])
     try:
-        from growmorph.io.svg_in import read_shape
+        from growmorph.io.svg_in import parse_source, read_shape
 
+        inputs = [p for p in (args.project, *(parse_source(getattr(args, r))[0]
+                                              for r in ("source", "target")
+                                              if getattr(args, r))) if p]
+        # a wrong name fails before any work; --save may replace the project it opened
+        if args.screenshot:
+            check_target(args.screenshot, inputs)
+        if args.save:
+            check_target(args.save, [p for p in inputs if p != args.project])
         recovery = autosave_path()
         if args.project:
             model = EditorModel.load(args.project)
@@ -464,15 +561,25 @@ def main(argv=None) -> int:
             model.set_time(args.time)
         if args.save:
             model.save(args.save)
-    except (GrowmorphError, OSError, ValueError) as err:
+    except (GrowmorphError, OSError) as err:
         print(f"growmorph-editor: error: {err}", file=sys.stderr)
         return 1
     window = MainWindow(model)
+    window.imported = {r: parse_source(getattr(args, r))[0] for r in ("source", "target")
+                       if getattr(args, r)}
+    if args.project:
+        window.path = args.project
+    if args.save:
+        window.path = args.save
     if args.screenshot:
         window.show()
         app.processEvents()
-        ok = window.screenshot(Path(args.screenshot))
-        return 0 if ok else 1
+        try:
+            window.screenshot(Path(args.screenshot))
+        except (GrowmorphError, OSError) as err:
+            print(f"growmorph-editor: error: {err}", file=sys.stderr)
+            return 1
+        return 0
     window.show()
     return app.exec()
 

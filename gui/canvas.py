@@ -120,7 +120,7 @@ class Canvas(QGraphicsView):
             for x, y in pts:
                 scene.addEllipse(x - self._handle(), -y - self._handle(), 2 * self._handle(),
                                  2 * self._handle(), pen)
-        rect = scene.itemsBoundingRect()
+        rect = self.drawing_rect()
         if rect.isValid():  # room around the drawing, so the view can pan past it
             w, h = rect.width(), rect.height()
             scene.setSceneRect(rect.adjusted(-2 * w, -2 * h, 2 * w, 2 * h))
@@ -170,8 +170,22 @@ class Canvas(QGraphicsView):
                 return role, i
         return None
 
+    def drawing_rect(self):
+        """The bounding box of the drawing in scene units, without the pixel-sized handles.
+
+        (``itemsBoundingRect`` would count a handle's 10 pixels as 10 scene
+        units, which on small shapes dwarfs the drawing.)
+        """
+        from PySide6.QtCore import QRectF
+
+        rect = QRectF()
+        for item in self.scene().items():
+            if not item.flags() & QGraphicsItem.ItemIgnoresTransformations:
+                rect = rect.united(item.sceneBoundingRect())
+        return rect
+
     def fit(self):
-        rect = self.scene().itemsBoundingRect()  # the drawing, not the panning room
+        rect = self.drawing_rect()  # the drawing, not the panning room
         if rect.isValid() and rect.width() > 0:
             self.fitInView(rect.adjusted(-rect.width() * 0.1, -rect.height() * 0.1,
                                          rect.width() * 0.1, rect.height() * 0.1),

@@ -6,6 +6,14 @@ The morph and its decomposition are computed lazily from the state and
 cached until the next change; a shape placement the method cannot take
 (no overlap, bad outline) is kept as ``model.error`` instead of raised, so
 the editor can show it and the user can move the shape on.
+
+A per-part method is stored with the part's outline (:class:`PartChoice`), in
+the coordinates of the shape the part belongs to, and goes to whichever part
+overlaps that outline most (:func:`match_choices`): part ids change as
+shapes move, the part does not. A choice whose part is gone is not applied
+and is listed in :attr:`EditorModel.dropped_part_methods`. :attr:`dirty`
+compares the undo history with the state last saved, so undoing back to it
+is clean again.
 """
 
 import json
@@ -13,29 +21,37 @@ import math
 import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
 import growmorph
-from growmorph.errors import GrowmorphError
-from growmorph.io.svg_out import write_text
+from growmorph import options as opt
+from growmorph.errors import GrowmorphError, InvalidOptionError
+from growmorph.io.atomic import write_text
 
-__all__ = ["FORMAT", "ROLES", "EditorModel", "Placement", "ProjectError"]
+__all__ = ["FORMAT", "ROLES", "EditorModel", "PartChoice", "Placement", "ProjectError",
+           "Result"]
 
 FORMAT = "growmorph-project"
-VERSION = 1
+VERSION = 2  # 2: a per-part method is stored with its part's outline; 1 (by id) still reads
 ROLES = ("source", "target")
 OPTION_CHOICES = {
-    "method": tuple(growmorph.METHODS),
-    "schedule": ("simultaneous", "sequential"),
-    "timing": ("steps", "arc"),
-    "interpolation": ("linear", "cubic"),
-    "projection_steps": (1, 2),
+    "method": opt.methods(),
+    "schedule": opt.SCHEDULES,
+    "timing": opt.TIMINGS,
+    "interpolation": opt.INTERPOLATIONS,
+    "projection_steps": opt.PROJECTION_STEPS,
     "resample": (None, "auto"),
 }
 GROWTH_OPTIONS = ("schedule", "timing", "interpolation", "projection_steps", "resample")
-GROWTH_METHODS = ("perimeter", "half-line", "projection", "auto")
-PART_METHODS = ("perimeter", "half-line", "projection", "projection-2")
+GROWTH_METHODS = opt.growth_methods()
+PART_METHODS = opt.part_methods()
+#: A per-part method stays with a part while the part's overlap with the part it was set on
+#: (intersection over union, in the frame of the shape the part belongs to) is at least this.
+MATCH_OVERLAP = 0.5
+#: The shape each kind of part belongs to.
+PART_ROLE = {"vanish": "source", "grow": "target"}
 
 
 class ProjectError(GrowmorphError):
@@ -61,15 +77,116 @@ class Placement:
     angle: float = 0.0
     scale: float = 1.0
 
+    def _rotation(self):
+        c, s = math.cos(self.angle), math.sin(self.angle)
+        return np.array([[c, s], [-s, c]]) * self.scale
+
     def apply(self, ring, centre) -> np.ndarray:
         ring = np.asarray(ring, dtype=np.float64)
         if self.angle == 0.0 and self.scale == 1.0:
             # Exact when only moved: outlines that share vertices (a glyph's
             # stem, an imported pair) must keep sharing them to the last bit.
             return ring + [self.dx, self.dy] if (self.dx or self.dy) else ring.copy()
-        c, s = math.cos(self.angle), math.sin(self.angle)
-        rot = np.array([[c, s], [-s, c]]) * self.scale
-        return (np.asarray(ring) - centre) @ rot + centre + [self.dx, self.dy]
+        return (ring - centre) @ self._rotation() + centre + [self.dx, self.dy]
+
+    def invert(self, points, centre) -> np.ndarray:
+        """Points as drawn back to the outline's own coordinates (``apply`` undone)."""
+        p = np.asarray(points, dtype=np.float64) - [self.dx, self.dy]
+        if self.angle == 0.0 and self.scale == 1.0:
+            return p
+        return (p - centre) @ np.linalg.inv(self._rotation()) + centre
+
+
+@dataclass(frozen=True)
+class PartChoice:
+    """A growing method chosen for one part, tied to the part's outline, not to its id.
+
+    Attributes
+    ----------
+    method : str
+        One of :data:`PART_METHODS`.
+    kind : {'vanish', 'grow'}
+    ring : (K, 2) float64
+        The part when the method was set, in the coordinates of the outline
+        it belongs to (the source's for a vanishing part, the target's for a
+        growing one), so moving, turning or scaling that shape keeps the tie.
+    set_on : int
+        The part's id when the method was set (for messages).
+    """
+
+    method: str
+    kind: str
+    ring: np.ndarray = field(repr=False, compare=False)
+    set_on: int
+
+    @property
+    def role(self) -> str:
+        return PART_ROLE[self.kind]
+
+    def describe(self) -> str:
+        kind = "vanishing" if self.kind == "vanish" else "growing"
+        return f"{self.method} (set on {kind} part {self.set_on})"
+
+
+class Result(NamedTuple):
+    """A computed state: the morph or the error, and how the per-part choices fell."""
+
+    morph: object
+    error: object
+    applied: dict = {}  # part id -> method, for the choices whose part exists
+    dropped: tuple = ()  # the PartChoices whose part is gone
+
+
+def _region(ring):
+    from shapely.geometry import Polygon
+
+    poly = Polygon(ring)
+    return poly if poly.is_valid else poly.buffer(0)
+
+
+def match_choices(choices, decomposition, local) -> tuple:
+    """Which part each choice belongs to now: ``({part id: method}, dropped choices)``.
+
+    See :func:`claims`, which this reports.
+    """
+    owner = claims(choices, decomposition, local)
+    applied = {pid: choices[k].method for pid, k in sorted(owner.items())}
+    taken = set(owner.values())
+    return applied, tuple(c for k, c in enumerate(choices) if k not in taken)
+
+
+def claims(choices, decomposition, local) -> dict:
+    """``{part id: index of the choice it takes}``.
+
+    ``local(role, ring)`` maps a part as drawn into its shape's own
+    coordinates. A choice goes to the part of its kind that overlaps the
+    part it was set on most (intersection over union at least
+    :data:`MATCH_OVERLAP`); each part takes at most one choice, the later
+    one when two claim it.
+    """
+    if not choices:
+        return {}
+    parts = [(p.id, p.kind, _region(local(PART_ROLE[p.kind], p.ring)))
+             for p in decomposition.parts]
+    scored = []
+    for k, choice in enumerate(choices):
+        mine = _region(choice.ring)
+        for pid, kind, region in parts:
+            if kind != choice.kind or mine.area <= 0:
+                continue
+            inter = mine.intersection(region).area
+            union = mine.area + region.area - inter
+            iou = inter / union if union > 0 else 0.0
+            if iou >= MATCH_OVERLAP:
+                scored.append((iou, k, pid))
+    scored.sort(key=lambda x: (-x[0], -x[1]))
+    owner, placed = {}, set()
+    for _iou, k, pid in scored:
+        if k in placed or pid in owner:
+            continue
+        owner[pid] = k
+        placed.add(k)
+    return owner
 
 
 @dataclass
@@ -77,9 +194,9 @@ class _State:
     outlines: dict = field(default_factory=dict)  # role -> (N, 2) ring as drawn or imported
     placements: dict = field(default_factory=dict)  # role -> Placement
     options: dict = field(default_factory=lambda: {
-        "method": "perimeter", "schedule": "simultaneous", "timing": "steps",
+        "method": opt.default_method(), "schedule": "simultaneous", "timing": "steps",
         "interpolation": "linear", "projection_steps": 1, "resample": None})
-    part_methods: dict = field(default_factory=dict)  # part id -> method
+    choices: tuple = ()  # PartChoice, in the order they were set
     time: float = 0.0
 
 
@@ -98,11 +215,20 @@ class EditorModel:
         self._undo, self._redo = [], []
         self._observers = []
         self._cache = None
-        self._last = (None, None)  # the latest computed (morph, error), shown while one is pending
+        self._last = Result(None, None)  # the latest result, shown while one is pending
         self.version = 0  # counts edits, so a result computed elsewhere can be matched to its state
         self.defer = False  # set by the editor while a slow morph is computed off the UI thread
         self.compute_seconds = 0.0  # how long the last morph took here
-        self.dirty = False
+        self._stamps = 0  # numbers the undo steps, so the saved state can be recognised
+        self._saved = 0  # the stamp of the state last saved or opened (0: the empty history)
+
+    @property
+    def dirty(self) -> bool:
+        """Whether the state differs from the one last saved or opened (undo can clear it)."""
+        return self._stamp() != self._saved
+
+    def _stamp(self) -> int:
+        return self._undo[-1][4] if self._undo else 0
 
     # -- observers ---------------------------------------------------------------
     def subscribe(self, callback):
@@ -116,11 +242,12 @@ class EditorModel:
 
     # -- commands ------------------------------------------------------------------
     def _apply(self, what, setter, undo, merge_key=None):
+        self._stamps += 1  # a merged step is a new state too
         if merge_key is not None and self._undo and self._undo[-1][2] == merge_key:
             old_undo = self._undo[-1][1]
-            self._undo[-1] = (setter, old_undo, merge_key, what)
+            self._undo[-1] = (setter, old_undo, merge_key, what, self._stamps)
         else:
-            self._undo.append((setter, undo, merge_key, what))
+            self._undo.append((setter, undo, merge_key, what, self._stamps))
         self._redo.clear()
         setter()
         self._changed(what)
@@ -129,14 +256,13 @@ class EditorModel:
         if what != "time":
             self.version += 1
             self._cache = None
-            self.dirty = True
         self._notify(what)
 
     def end_merge(self):
         """Close the current merged step (the end of a drag): the next change is a new one."""
         if self._undo:
-            do, undo, _, what = self._undo[-1]
-            self._undo[-1] = (do, undo, None, what)
+            do, undo, _, what, stamp = self._undo[-1]
+            self._undo[-1] = (do, undo, None, what, stamp)
 
     def _step(self, source: list, dest: list, forward: bool) -> bool:
         """Move the newest step from one stack to the other, redoing or undoing it."""
@@ -170,16 +296,27 @@ class EditorModel:
         becomes the new outline. ``merge`` joins a vertex drag into one step.
         """
         if role not in ROLES:
-            raise ValueError(f"role: expected one of {ROLES}, got {role!r}")
+            raise InvalidOptionError(f"role: expected one of {ROLES}, got {role!r}")
         new = np.array(ring, dtype=np.float64)
         if new.ndim != 2 or new.shape[1] != 2 or len(new) < 3 or not np.isfinite(new).all():
             raise GrowmorphError(f"{role}: expected an (N, 2) array of at least 3 finite points")
         st = self._state
         old = (st.outlines.get(role), st.placements.get(role))
+        old_choices = st.choices
+        # The new outline is given as drawn: its frame is the drawing's. Choices on this
+        # shape's parts move into it, so they stay tied to the same parts.
+        if old[0] is not None and old[1] is not None:
+            centre = old[0].mean(axis=0)
+            new_choices = tuple(
+                replace(c, ring=old[1].apply(c.ring, centre)) if c.role == role else c
+                for c in old_choices)
+        else:
+            new_choices = old_choices
 
         def do():
             st.outlines[role] = new
             st.placements[role] = Placement()
+            st.choices = new_choices
 
         def undo():
             for d, v in ((st.outlines, old[0]), (st.placements, old[1])):
@@ -187,6 +324,7 @@ class EditorModel:
                     d.pop(role, None)
                 else:
                     d[role] = v
+            st.choices = old_choices
 
         self._apply("shapes", do, undo, merge_key=("shape", role) if merge else None)
 
@@ -204,12 +342,23 @@ class EditorModel:
             return None
         return self.placement(role).apply(ring, ring.mean(axis=0))
 
+    def _local(self):
+        """``local(role, points)``: points as drawn, in the role's outline coordinates."""
+        frames = {r: (self.placement(r), self._state.outlines[r].mean(axis=0))
+                  for r in ROLES if r in self._state.outlines}
+
+        def local(role, points):
+            placement, centre = frames[role]
+            return placement.invert(points, centre)
+
+        return local
+
     def place(self, role: str, merge: bool = False, **changes):
         """Change a shape's placement (``dx``, ``dy``, ``angle``, ``scale``)."""
         if role not in self._state.outlines:
-            raise ValueError(f"no {role} shape to place")
+            raise InvalidOptionError(f"no {role} shape to place: import or draw one first")
         if "scale" in changes and not changes["scale"] > 0:
-            raise ValueError("scale: expected a value > 0")
+            raise InvalidOptionError("scale: expected a value > 0")
         st = self._state
         old = self.placement(role)
         new = replace(old, **changes)
@@ -233,9 +382,11 @@ class EditorModel:
 
     def set_option(self, name: str, value):
         if name not in OPTION_CHOICES:
-            raise ValueError(f"option: expected one of {tuple(OPTION_CHOICES)}, got {name!r}")
+            raise InvalidOptionError(f"option: expected one of {tuple(OPTION_CHOICES)}, "
+                                     f"got {name!r}")
         if value not in OPTION_CHOICES[name]:
-            raise ValueError(f"{name}: expected one of {OPTION_CHOICES[name]}, got {value!r}")
+            raise InvalidOptionError(f"{name}: expected one of {OPTION_CHOICES[name]}, "
+                                     f"got {value!r}")
         st = self._state
         old = st.options[name]
         if old == value:
@@ -251,22 +402,64 @@ class EditorModel:
 
     @property
     def part_methods(self) -> dict:
-        return dict(self._state.part_methods)
+        """``{part id: method}`` of the per-part choices whose part exists now."""
+        return dict(self._compute().applied) if self._can_choose() else {}
+
+    @property
+    def dropped_part_methods(self) -> tuple:
+        """The :class:`PartChoice` s whose part is gone (not applied; undo brings them back)."""
+        return tuple(self._compute().dropped) if self._can_choose() else ()
+
+    @property
+    def part_choices(self) -> tuple:
+        """Every per-part choice as stored, applied or not."""
+        return self._state.choices
+
+    def _can_choose(self) -> bool:
+        return self._state.options["method"] in GROWTH_METHODS and self.ready
 
     def set_part_method(self, part_id: int, method):
-        """Set one part's growing method; ``None`` goes back to the global method."""
+        """Set one part's growing method; ``None`` goes back to the global method.
+
+        The choice is tied to the part's outline: it follows the part while
+        the shapes move, and is dropped (see :attr:`dropped_part_methods`)
+        once no part overlaps the one it was set on.
+
+        Raises
+        ------
+        InvalidOptionError
+            An unknown method, or no part with that id now.
+        """
         if method is not None and method not in PART_METHODS:
-            raise ValueError(f"part method: expected one of {PART_METHODS}, got {method!r}")
+            raise InvalidOptionError(f"part method: expected one of {PART_METHODS}, "
+                                     f"got {method!r}")
+        dec = self.decomposition
+        ids = [p.id for p in dec.parts] if dec is not None else []
+        if isinstance(part_id, bool) or not isinstance(part_id, (int, np.integer)) \
+                or part_id not in ids:
+            have = (f"the parts are {', '.join(map(str, ids))}" if ids else
+                    "there are no parts now" if dec is not None else
+                    "there is no decomposition now"
+                    + (f" ({self.error})" if self.error is not None else ""))
+            raise InvalidOptionError(f"part {part_id!r}: no such part; {have}")
+        part = dec.parts[ids.index(part_id)]
         st = self._state
-        old = st.part_methods.get(part_id)
+        old = st.choices
+        local = self._local()
+        here = claims(old, dec, local).get(part_id)  # the choice on this part now is replaced
+        if method is None and here is None:
+            return
+        keep = tuple(c for k, c in enumerate(old) if k != here)
+        new = keep if method is None else keep + (
+            PartChoice(method, part.kind, local(PART_ROLE[part.kind], part.ring), part_id),)
 
-        def put(v):
-            if v is None:
-                st.part_methods.pop(part_id, None)
-            else:
-                st.part_methods[part_id] = v
+        def do():
+            st.choices = new
 
-        self._apply("options", lambda: put(method), lambda: put(old))
+        def undo():
+            st.choices = old
+
+        self._apply("options", do, undo)
 
     # -- time --------------------------------------------------------------------------
     @property
@@ -293,24 +486,39 @@ class EditorModel:
         """
         version = self.version
         if not self.ready:
-            return version, lambda: (None, None)
+            return version, lambda: Result(None, None)
         source, target = self.placed("source"), self.placed("target")
         opts = dict(self._state.options)
         method = opts.pop("method")
         kwargs = {k: opts[k] for k in GROWTH_OPTIONS} if method in GROWTH_METHODS else {}
-        parts = dict(self._state.part_methods) if method in GROWTH_METHODS else {}
+        choices = self._state.choices if method in GROWTH_METHODS else ()
+        local = self._local()
 
         def compute():
             try:
-                if parts:
-                    # Part ids follow the current overlap: keep the choices whose part exists.
-                    n = len(growmorph.decompose(source, target).parts)
-                    kwargs["part_methods"] = {k: v for k, v in parts.items() if k < n}
-                return growmorph.morph(source, target, method=method, **kwargs), None
+                applied, dropped = {}, ()
+                if choices:
+                    dec = growmorph.decompose(source, target)
+                    applied, dropped = match_choices(choices, dec, local)
+                m = growmorph.morph(source, target, method=method, part_methods=applied,
+                                    **kwargs) if applied else \
+                    growmorph.morph(source, target, method=method, **kwargs)
+                if choices and "decomposition" in m.meta:
+                    # resampling may number the parts differently: match on the morph's own
+                    again = match_choices(choices, m.meta["decomposition"], local)
+                    if again[0] != applied:
+                        applied, dropped = again
+                        m = growmorph.morph(source, target, method=method,
+                                            part_methods=applied, **kwargs)
+                return Result(m, None, applied, dropped)
             except GrowmorphError as err:
-                return None, err
+                return Result(None, err)
 
         return version, compute
+
+    def notify_certified(self):
+        """Tell the observers that the morph's certificate has been computed (not an edit)."""
+        self._notify("certified")
 
     def current_morph(self):
         """The morph of the current state, computed now if need be (for exports)."""
@@ -322,7 +530,7 @@ class EditorModel:
         """Take a morph computed by :meth:`job`; ignored if the state has changed since."""
         if version != self.version:
             return False
-        self._cache = self._last = result
+        self._cache = self._last = Result(*result)
         self._notify("computed")
         return True
 
@@ -370,15 +578,20 @@ class EditorModel:
                            "placement": vars(self.placement(r)).copy()}
                        for r in ROLES if r in st.outlines},
             "options": dict(st.options),
-            "part_methods": {str(k): v for k, v in st.part_methods.items()},
+            "part_methods": [{"method": c.method, "kind": c.kind, "part": c.set_on,
+                              "ring": np.asarray(c.ring).tolist()} for c in st.choices],
             "time": st.time,
         }
 
-    def save(self, path):
-        """Write the project atomically (a temporary file in the same folder, then a rename)."""
-        path = write_text(json.dumps(self.to_dict()), path)
-        self.dirty = False
+    def save(self, path, inputs=()):
+        """Write the project (through :mod:`growmorph.io.atomic`); the state is then saved."""
+        path = write_text(json.dumps(self.to_dict()), path, inputs)
+        self._saved = self._stamp()
         return path
+
+    def write_copy(self, path):
+        """Write the project without counting it as saved (a recovery copy)."""
+        return write_text(json.dumps(self.to_dict()), path)
 
     def open(self, path):
         """Replace the whole state by a project file's (not undoable; the history is cleared)."""
@@ -388,7 +601,7 @@ class EditorModel:
         self._redo.clear()
         self._cache = None
         self.version += 1
-        self.dirty = False
+        self._saved = self._stamp()
         self._notify("all")
 
     @classmethod
@@ -397,13 +610,15 @@ class EditorModel:
         try:
             data = json.loads(Path(path).read_text(encoding="utf-8"))
         except (OSError, UnicodeDecodeError, json.JSONDecodeError) as err:
-            raise ProjectError(f"cannot read the project {path}: {err}") from None
+            reason = getattr(err, "strerror", None) or err
+            raise ProjectError(f"cannot read the project {path}: {reason}") from err
         model = cls()
         try:
             if data.get("format") != FORMAT:
                 raise ValueError(f"not a {FORMAT} file")
-            if data.get("version") != VERSION:
-                raise ValueError(f"version {data.get('version')!r} is not supported")
+            if data.get("version") not in (1, VERSION):
+                raise ValueError(f"version {data.get('version')!r} is not supported "
+                                 f"(this editor reads versions 1 and {VERSION})")
             st = model._state
             for role, shape in data.get("shapes", {}).items():
                 if role not in ROLES:
@@ -418,9 +633,29 @@ class EditorModel:
                 if name not in OPTION_CHOICES or value not in OPTION_CHOICES[name]:
                     raise ValueError(f"bad option {name}={value!r}")
                 st.options[name] = value
-            st.part_methods = {int(k): v for k, v in data.get("part_methods", {}).items()
-                               if v in PART_METHODS}
+            st.choices = model._read_choices(data.get("part_methods", {}), data["version"])
             st.time = min(max(float(data.get("time", 0.0)), 0.0), 1.0)
         except (KeyError, TypeError, ValueError, AttributeError) as err:
-            raise ProjectError(f"cannot read the project {path}: {err}") from None
+            raise ProjectError(f"cannot read the project {path}: {err}") from err
         return model
+
+    def _read_choices(self, stored, version) -> tuple:
+        if version == 1:  # {part id: method}: tie each to the part with that id now
+            wanted = {int(k): v for k, v in dict(stored).items() if v in PART_METHODS}
+            if not wanted or not self.ready:
+                return ()
+            try:
+                dec = growmorph.decompose(self.placed("source"), self.placed("target"))
+            except GrowmorphError:
+                return ()
+            local = self._local()
+            return tuple(PartChoice(wanted[p.id], p.kind, local(PART_ROLE[p.kind], p.ring), p.id)
+                         for p in dec.parts if p.id in wanted)
+        choices = []
+        for c in stored:
+            ring = np.asarray(c["ring"], dtype=np.float64)
+            if c["method"] not in PART_METHODS or c["kind"] not in PART_ROLE or \
+                    ring.ndim != 2 or ring.shape[1] != 2 or not np.isfinite(ring).all():
+                raise ValueError(f"bad part method {c!r:.80}")
+            choices.append(PartChoice(c["method"], c["kind"], ring, int(c.get("part", -1))))
+        return tuple(choices)

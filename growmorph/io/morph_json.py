@@ -17,7 +17,7 @@ import numpy as np
 from ..errors import GrowmorphError
 from ..morph import PathMorph
 from ..paths import VertexPaths
-from .svg_out import write_text
+from .atomic import write_text
 
 __all__ = ["FORMAT", "VERSION", "from_dict", "load", "save", "to_dict"]
 
@@ -74,18 +74,28 @@ def from_dict(data: dict) -> PathMorph:
         return PathMorph(np.asarray(data["source"], float), np.asarray(data["target"], float),
                          paths, data["method"], data.get("interpolation", "linear"), meta)
     except (KeyError, TypeError, ValueError, AttributeError) as err:
-        raise GrowmorphError(f"cannot read the morph description: {err}") from None
+        raise GrowmorphError(f"cannot read the morph description: {err}; write it again "
+                             "with growmorph.io.morph_json.save or growmorph --json") from err
 
 
-def save(morph: PathMorph, path) -> Path:
-    """Write the morph's JSON description to ``path`` (atomically)."""
-    return write_text(json.dumps(to_dict(morph), separators=(",", ":")), path)
+def save(morph: PathMorph, path, inputs=()):
+    """Write the morph's JSON description to ``path`` (``"-"``: standard output).
+
+    Written by :mod:`growmorph.io.atomic`: atomically, never over one of
+    ``inputs``; returns ``path``.
+    """
+    return write_text(json.dumps(to_dict(morph), separators=(",", ":")), path, inputs)
 
 
 def load(path) -> PathMorph:
     """Read a morph written by :func:`save`."""
     try:
         data = json.loads(Path(path).read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as err:
-        raise GrowmorphError(f"cannot read {path}: {err}") from None
-    return from_dict(data)
+    except OSError as err:
+        raise GrowmorphError(f"cannot read {path}: {err.strerror or err}") from err
+    except (UnicodeDecodeError, json.JSONDecodeError) as err:
+        raise GrowmorphError(f"cannot read {path}: not a growmorph JSON file ({err})") from err
+    try:
+        return from_dict(data)
+    except GrowmorphError as err:
+        raise GrowmorphError(f"{path}: {err}") from err

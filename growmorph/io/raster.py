@@ -4,20 +4,25 @@ Frames are drawn by Pillow at ``supersample`` times the size and scaled
 down by averaging, which antialiases the edges.
 """
 
-from pathlib import Path
+import io
 
 import numpy as np
 
+from .. import options as _opt
 from .._progress import Progress
+from .atomic import check_target, write_bytes
 from .svg_out import fit_morph
 
-__all__ = ["filmstrip_png", "render_frames", "write_gif"]
+__all__ = ["MAX_SIZE", "filmstrip_png", "render_frames", "write_gif"]
+
+#: Largest picture side in pixels.
+MAX_SIZE = 8192
 
 
-def _rgb(colour):
-    from PIL import ImageColor
-
-    return ImageColor.getrgb(colour) if isinstance(colour, str) else tuple(colour)
+def _rgb(colour, name, allow_none=False):
+    """An ``(r, g, b)`` tuple through the one colour check (:func:`growmorph.options.colour`)."""
+    hex_ = _opt.colour(colour, name, allow_none)
+    return None if hex_ is None else tuple(int(hex_[i:i + 2], 16) for i in (1, 3, 5))
 
 
 def render_frames(morph, frames=60, size: int = 400, fill="#3a7bd5", stroke="#1d3d6b",
@@ -37,11 +42,17 @@ def render_frames(morph, frames=60, size: int = 400, fill="#3a7bd5", stroke="#1d
     """
     from PIL import Image, ImageDraw
 
+    size = _opt.whole(size, "size", 1, MAX_SIZE)
+    supersample = _opt.whole(supersample, "supersample", 1, 8)
+    fill_rgb, bg = _rgb(fill, "fill"), _rgb(background, "background")
+    line = _rgb(stroke, "stroke", allow_none=True)
+    if not isinstance(frames, (int, np.integer)) or isinstance(frames, bool):
+        frames = np.asarray(frames, dtype=np.float64)
+    else:
+        frames = _opt.whole(frames, "frames", 1)
     f = morph.frames(frames)
     k = supersample if antialias else 1
     fit = fit_morph(morph, size * k)
-    fill_rgb, bg = _rgb(fill), _rgb(background)
-    line = _rgb(stroke) if stroke else None
     images = []
     with Progress(len(f), "rendering", progress) as bar:
         for ring in f:
@@ -61,7 +72,7 @@ def write_gif(morph, path, frames: int = 60, fps: float | None = None,
               duration: float = 2.0, size: int = 400, fill="#3a7bd5", stroke="#1d3d6b",
               background="white", loop: bool = True, antialias: bool = True,
               colours: int = 64, pingpong: bool = False, progress=None,
-              on_frame=None) -> Path:
+              on_frame=None, inputs=()):
     """Write an animated GIF of ``morph``.
 
     Parameters
@@ -80,11 +91,27 @@ def write_gif(morph, path, frames: int = 60, fps: float | None = None,
         Play forward then backward.
     on_frame : callable, optional
         See :func:`render_frames`; nothing is written if it raises.
+    inputs : iterable of path-like
+        Files the GIF must not overwrite (see :mod:`growmorph.io.atomic`).
+
+    Returns
+    -------
+    pathlib.Path or str
+        ``path`` (``"-"``: written to standard output).
+
+    Raises
+    ------
+    InvalidOptionError
+        An option out of range or a colour that is not one.
+    WriteError
+        ``path`` cannot be written.
     """
-    if frames < 2:
-        raise ValueError("frames: a GIF needs at least 2 frames")
-    if not 2 <= colours <= 256:
-        raise ValueError(f"colours: expected 2..256, got {colours}")
+    frames = _opt.whole(frames, "frames", 2)
+    colours = _opt.whole(colours, "colours", 2, 256)
+    duration = _opt.number(duration, "duration", 0.0, above=True)
+    if fps is not None:
+        fps = _opt.number(fps, "fps", 0.0, above=True)
+    check_target(path)  # a wrong name fails before the frames are drawn
     images = render_frames(morph, frames, size, fill, stroke, background, antialias,
                            progress=progress, on_frame=on_frame)
     if pingpong:
@@ -92,16 +119,15 @@ def write_gif(morph, path, frames: int = 60, fps: float | None = None,
     rate = fps if fps else frames / duration
     ms = max(int(round(1000.0 / rate)), 20)  # browsers treat < 20 ms as slow
     pal = [im.convert("P", palette=1, colors=colours) for im in images]  # 1 = ADAPTIVE
-    path = Path(path)
-    tmp = path.with_name(f".{path.name}.tmp")
-    pal[0].save(tmp, format="GIF", save_all=True, append_images=pal[1:], duration=ms,
+    buf = io.BytesIO()
+    pal[0].save(buf, format="GIF", save_all=True, append_images=pal[1:], duration=ms,
                 loop=0 if loop else None, optimize=False, disposal=1)
-    tmp.replace(path)
-    return path
+    return write_bytes(buf.getvalue(), path, inputs)
 
 
 def filmstrip_png(morph, path, n: int = 7, size: float = 1.6, fill: str = "#3a7bd5",
-                  show_core: bool = True, mark_crossings: bool = True, title: str | None = None):
+                  show_core: bool = True, mark_crossings: bool = True, title: str | None = None,
+                  inputs=()):
     """Write ``n`` frames of ``morph`` side by side to a PNG file (matplotlib).
 
     Parameters
@@ -114,7 +140,13 @@ def filmstrip_png(morph, path, n: int = 7, size: float = 1.6, fill: str = "#3a7b
         Outline the core (core-increment morphs) in every cell.
     mark_crossings : bool
         Draw the edges of proper crossings in red.
+    inputs : iterable of path-like
+        Files the PNG must not overwrite (see :mod:`growmorph.io.atomic`).
     """
+    n = _opt.whole(n, "n", 1, 100)
+    size = _opt.number(size, "size", 0.0, 20.0, above=True)
+    fill = _opt.colour(fill, "fill")
+    check_target(path)
     import matplotlib
 
     matplotlib.use("Agg")
@@ -149,7 +181,9 @@ def filmstrip_png(morph, path, n: int = 7, size: float = 1.6, fill: str = "#3a7b
         ax.set_title(f"t={t:.2f}", fontsize=7)
     if title:
         fig.suptitle(title, fontsize=8)
-    path = Path(path)
-    fig.savefig(path, bbox_inches="tight")
-    plt.close(fig)
-    return path
+    buf = io.BytesIO()
+    try:
+        fig.savefig(buf, format="png", bbox_inches="tight")
+    finally:
+        plt.close(fig)
+    return write_bytes(buf.getvalue(), path, inputs)

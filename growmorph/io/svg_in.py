@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+import shapely
 from shapely.geometry import Polygon
 
 from ..errors import InvalidShapeError, SvgError, UnsupportedShapeError
@@ -37,6 +38,10 @@ _HIDDEN = ("defs", "clipPath", "mask", "symbol", "marker", "pattern", "title", "
            "metadata", "style", "script")
 _NUMBER = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(px)?\s*$")
 _POINTS = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
+#: The path commands of SVG 1.1.
+_COMMANDS = "MmZzLlHhVvCcSsQqTtAa"
+_NOT_DATA = re.compile(rf"[^{_COMMANDS}\s,]")
+_WHERE = re.compile(r"\[\s*([-+0-9.eE]+)\s+([-+0-9.eE]+)")
 
 
 @dataclass(frozen=True)
@@ -111,11 +116,45 @@ class SvgShape:
                            f"(it has {len(self.subpaths)})")
         if subpath not in closed:
             raise SvgError(f"{self.name}: subpath {subpath} is not closed; "
-                           "only closed outlines can be morphed")
+                           "only closed outlines can be morphed: end its path data with Z")
+        ring = self.subpaths[subpath]
+        crossing = _crossing_point(ring)
+        if crossing is not None:
+            x, y = crossing
+            raise InvalidShapeError(
+                f"{self.name} crosses itself at ({x:.6g}, {-y + 0.0:.6g}) (SVG coordinates, "
+                "y down); redraw the outline there so that it does not cross, or pick "
+                "another shape with #id")
         try:
-            return as_ring(self.subpaths[subpath], self.name)
+            return as_ring(ring, self.name)
         except InvalidShapeError as err:
-            raise InvalidShapeError(f"in the SVG file: {err}") from None
+            raise InvalidShapeError(f"{err}; fix the outline in the SVG file") from err
+
+
+def _crossing_point(ring):
+    """Where a closed outline (y-up) first crosses itself, or None if it is simple."""
+    ring = np.asarray(ring, dtype=np.float64)
+    if len(ring) < 3 or not np.isfinite(ring).all():
+        return None
+    reason = shapely.is_valid_reason(Polygon(ring))
+    if not reason.startswith(("Self-intersection", "Ring Self-intersection")):
+        return None
+    m = _WHERE.search(reason)
+    return (float(m.group(1)), float(m.group(2))) if m else None
+
+
+def _label(source):
+    """The file name to put in front of messages, or None for SVG text."""
+    if isinstance(source, bytes) or (isinstance(source, str) and source.lstrip().startswith("<")):
+        return None
+    return str(source)
+
+
+def _named(err, label):
+    """``err`` again, with the file named first (unless its message names it already)."""
+    if label is None or label in str(err):
+        return err
+    return type(err)(f"{label}: {err}")
 
 
 def parse_source(spec: str):
@@ -134,7 +173,7 @@ def _read_text(source) -> bytes:
         try:
             size = path.stat().st_size
         except OSError as err:
-            raise SvgError(f"cannot read {path}: {err.strerror}") from None
+            raise SvgError(f"cannot read {path}: {err.strerror}; check the file name") from err
         if size > MAX_BYTES:
             raise SvgError(f"{path} is {size} bytes; the limit is {MAX_BYTES} bytes")
         data = path.read_bytes()
@@ -152,9 +191,11 @@ def _parse_xml(data: bytes):
                                  forbid_external=True)
     except defusedxml.DefusedXmlException as err:
         raise SvgError(f"refused an unsafe SVG ({type(err).__name__}: entities, external "
-                       "references and DTD fetching are not allowed)") from None
+                       "references and DTD fetching are not allowed); remove the "
+                       "<!DOCTYPE> and its entities") from err
     except SafeET.ParseError as err:
-        raise SvgError(f"malformed SVG/XML: {err}") from None
+        raise SvgError(f"malformed SVG/XML: {err}; save the file again from a drawing "
+                       "program") from err
 
 
 def _local(tag) -> str:
@@ -180,7 +221,7 @@ def _matrix(transform, name):
     try:
         mat = np.asarray(parse_transform(transform, strict=True), dtype=np.float64)
     except Exception as err:  # svgpathtools raises several types on bad input
-        raise SvgError(f"{name}: bad transform {transform!r} ({err})") from None
+        raise SvgError(f"{name}: bad transform {transform!r} ({err})") from err
     if not np.isfinite(mat).all():
         raise SvgError(f"{name}: bad transform {transform!r}")
     return mat
@@ -190,7 +231,12 @@ def _path_data(el, tag, name) -> str:
     from svgpathtools.svg_to_paths import ellipse2pathd, rect2pathd
 
     if tag == "path":
-        return el.get("d", "")
+        d = el.get("d", "")
+        bad = _NOT_DATA.search(_POINTS.sub(" ", d))
+        if bad:
+            raise SvgError(f"{name}: unknown path command {bad.group()!r} in d; SVG path data "
+                           f"has only the commands {' '.join(_COMMANDS[::2])} (and lower case)")
+        return d
     if tag in ("polygon", "polyline"):
         pts = _POINTS.findall(el.get("points", ""))
         if len(pts) % 2:
@@ -270,7 +316,7 @@ def _shape_of(el, tag, index, mat, tolerance):
     try:
         path = parse_path(d)
     except Exception as err:  # svgpathtools raises ValueError, IndexError, ...
-        raise SvgError(f"{name}: bad path data ({type(err).__name__}: {err})") from None
+        raise SvgError(f"{name}: bad path data ({type(err).__name__}: {err})") from err
     if len(path) == 0:
         return SvgShape(ident, tag, index, (), ())
     ends = np.array([[seg.start, seg.end] for seg in path])
@@ -279,7 +325,7 @@ def _shape_of(el, tag, index, mat, tolerance):
     try:
         xmin, xmax, ymin, ymax = path.bbox()
     except Exception as err:
-        raise SvgError(f"{name}: bad path data ({err})") from None
+        raise SvgError(f"{name}: bad path data ({err})") from err
     # Flattened in the element's own units; a transform scales the error with the shape.
     tol = tolerance * (float(np.hypot(xmax - xmin, ymax - ymin)) or 1.0)
     subpaths, closed = [], []
@@ -308,7 +354,18 @@ def list_shapes(source, tolerance: float = TOLERANCE) -> list:
     -------
     list of SvgShape
     """
-    if not (math.isfinite(tolerance) and tolerance > 0):
+    try:
+        return _list_shapes(source, tolerance)
+    except SvgError as err:
+        raise _named(err, _label(source)) from err
+
+
+def _list_shapes(source, tolerance):
+    try:
+        ok = math.isfinite(float(tolerance)) and float(tolerance) > 0
+    except (TypeError, ValueError):
+        ok = False
+    if not ok:
         raise SvgError(f"tolerance: expected a number > 0, got {tolerance!r}")
     root = _parse_xml(_read_text(source))
     if _local(root.tag) != "svg":
@@ -358,13 +415,19 @@ def read_shape(source, shape_id: str | None = None, subpath: int | None = None,
         source, hash_id = parse_source(source)
         shape_id = shape_id or hash_id
     shapes = list_shapes(source, tolerance)
-    if shape_id is not None:
-        hit = [s for s in shapes if s.id == shape_id]
-        if not hit:
-            known = ", ".join(s.id for s in shapes if s.id) or "none"
-            raise SvgError(f"no shape with id {shape_id!r} (ids in the file: {known})")
-        return hit[0].ring(subpath)
-    usable = [s for s in shapes if any(s.closed)]
-    if not usable:
-        raise SvgError("the SVG holds no closed shape (path, polygon, rect, circle, ellipse)")
-    return max(usable, key=lambda s: s.area).ring(subpath)
+    try:
+        if shape_id is not None:
+            hit = [s for s in shapes if s.id == shape_id]
+            if not hit:
+                known = ", ".join(s.id for s in shapes if s.id)
+                known = f"ids in the file: {known}" if known else "the file has no ids"
+                raise SvgError(f"no shape with id {shape_id!r} ({known}); "
+                               "`growmorph inspect FILE` lists the shapes")
+            return hit[0].ring(subpath)
+        usable = [s for s in shapes if any(s.closed)]
+        if not usable:
+            raise SvgError("the SVG holds no closed shape (path, polygon, rect, circle, "
+                           "ellipse); draw one, or close an open path with Z")
+        return max(usable, key=lambda s: s.area).ring(subpath)
+    except (SvgError, InvalidShapeError, UnsupportedShapeError) as err:
+        raise _named(err, _label(source)) from err

@@ -5,13 +5,16 @@ SVG's y-down) and written with ``precision`` decimals, so files stay small
 whatever units the shapes came in.
 """
 
-from pathlib import Path
-
 import numpy as np
+
+from .. import options as _opt
+from .atomic import write_text
 
 __all__ = ["Fit", "animated_svg", "decomposition_svg", "filmstrip_svg", "fit_morph",
            "path_data", "static_svg", "write_text"]
 
+#: Most decimals of SVG coordinates (in pixels: far below what anyone sees).
+MAX_PRECISION = 12
 #: Colours of the decomposition: core, vanishing parts, growing parts.
 COLOURS = {"core": "#f2b134", "vanish": "#e4572e", "grow": "#4f9d69"}
 
@@ -78,6 +81,13 @@ def static_svg(rings, size: float = 400, fill="#3a7bd5", stroke="#1d3d6b",
     they are (y negated; ``precision`` 6 by default), so shapes written one
     per file keep their mutual position when read back.
     """
+    size = _opt.number(size, "size", 0.0, above=True)
+    if precision is not None:
+        precision = _opt.whole(precision, "precision", 0, MAX_PRECISION)
+    fill = ([_opt.colour(f, "fill", allow_none=True) or "none" for f in fill]
+            if isinstance(fill, (list, tuple)) else _opt.colour(fill, "fill", allow_none=True))
+    stroke = _opt.colour(stroke, "stroke", allow_none=True)
+    background = _opt.colour(background, "background", allow_none=True)
     rings = [np.asarray(r, dtype=np.float64) for r in rings]
     pts = np.concatenate(rings)
     if fit:
@@ -98,7 +108,7 @@ def static_svg(rings, size: float = 400, fill="#3a7bd5", stroke="#1d3d6b",
         width, height = f"{w * scale:.6g}", f"{h * scale:.6g}"
         view = f"{lo[0] - pad:.9g} {-hi[1] - pad:.9g} {w:.9g} {h:.9g}"
         stroke_width = stroke_width / scale
-    fills = fill if isinstance(fill, (list, tuple)) else [fill] * len(rings)
+    fills = fill if isinstance(fill, (list, tuple)) else [fill or "none"] * len(rings)
     body = "".join(
         f'<path d="{path_data(mapping(r), precision)}" fill="{f}" fill-opacity="{opacity:g}" '
         f'stroke="{stroke or "none"}" stroke-width="{stroke_width:.6g}"/>'
@@ -112,6 +122,9 @@ def static_svg(rings, size: float = 400, fill="#3a7bd5", stroke="#1d3d6b",
 def decomposition_svg(decomposition, size: float = 400, precision: int = 2,
                       background="white") -> str:
     """The decomposition in colour: core, vanishing and growing parts, and both outlines."""
+    size = _opt.number(size, "size", 0.0, above=True)
+    precision = _opt.whole(precision, "precision", 0, MAX_PRECISION)
+    background = _opt.colour(background, "background", allow_none=True)
     d = decomposition
     fit = Fit(np.concatenate([d.source, d.target]), size)
     body = []
@@ -145,19 +158,33 @@ def animated_svg(morph, frames: int = 60, duration: float = 2.0, loop: bool = Tr
     pingpong : bool
         Play forward then backward.
     size : float
-        Width and height of the picture in pixels.
+        Width and height of the picture in pixels (> 0).
+    fill, stroke, background : str
+        Colours (see :func:`growmorph.options.colour`); ``stroke`` and
+        ``background`` may be ``None`` or ``'none'``.
     precision : int
-        Decimals of the coordinates, in pixels.
+        Decimals of the coordinates, in pixels (0..12).
 
     Returns
     -------
     str
         The SVG document. Every value has the same command structure (the
         morph has a constant vertex count), so browsers interpolate them.
+
+    Raises
+    ------
+    InvalidOptionError
+        An option out of its range, or a colour that is not one.
     """
-    if frames < 2:
-        raise ValueError("frames: an animation needs at least 2 frames")
-    f = morph.frames(int(frames))
+    frames = _opt.whole(frames, "frames", 2)
+    duration = _opt.number(duration, "duration", 0.0, above=True)
+    size = _opt.number(size, "size", 0.0, above=True)
+    precision = _opt.whole(precision, "precision", 0, MAX_PRECISION)
+    stroke_width = _opt.number(stroke_width, "stroke_width", 0.0)
+    fill = _opt.colour(fill, "fill", allow_none=True) or "none"
+    stroke = _opt.colour(stroke, "stroke", allow_none=True)
+    background = _opt.colour(background, "background", allow_none=True)
+    f = morph.frames(frames)
     fit = fit_morph(morph, size)
     values = [path_data(fit(ring), precision) for ring in f]
     times = np.linspace(0.0, 1.0, len(values))
@@ -175,6 +202,9 @@ def animated_svg(morph, frames: int = 60, duration: float = 2.0, loop: bool = Tr
 
 def filmstrip_svg(frames, cell: int = 120, fill: str = "#3a7bd5", precision: int = 1) -> str:
     """Frames ``(n, M, 2)`` side by side in one SVG, all on the same scale."""
+    cell = _opt.whole(cell, "cell", 1)
+    precision = _opt.whole(precision, "precision", 0, MAX_PRECISION)
+    fill = _opt.colour(fill, "fill")
     f = np.asarray(frames, dtype=np.float64)
     fit = Fit(f, cell)
     cells = "".join(
@@ -182,23 +212,3 @@ def filmstrip_svg(frames, cell: int = 120, fill: str = "#3a7bd5", precision: int
         f'fill="{fill}"/>' for i, ring in enumerate(f))
     return (f'<svg xmlns="http://www.w3.org/2000/svg" width="{cell * len(f)}" '
             f'height="{cell}">{cells}</svg>')
-
-
-def write_text(text: str, path) -> Path:
-    """Write a text file atomically: a temporary file in the same folder, then a rename.
-
-    A failed write leaves the old file as it was and no temporary file behind.
-    """
-    import os
-    import tempfile
-
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path

@@ -5,7 +5,9 @@ import pytest
 from PySide6.QtCore import QPoint, Qt
 from PySide6.QtGui import QColor
 from PySide6.QtTest import QTest
+from shapely.geometry import Polygon
 
+from growmorph.io.svg_in import read_shape
 from growmorph.io.svg_out import COLOURS
 from gui.app import SLIDER_STEPS, MainWindow, main
 from gui.model import EditorModel
@@ -21,6 +23,10 @@ def window(qtbot):
     m.set_shape("source", square(s=4))
     m.set_shape("target", square(2, 2, 4))
     w = MainWindow(m)
+    # Morphs are computed on the UI thread, whatever the machine's load: otherwise a morph
+    # that happens to take 30 ms defers the next one, and a test reads the last result.
+    # (test_slow_morphs_are_computed_off_the_ui_thread covers the deferred path.)
+    w.recompute.slow_seconds = float("inf")
     qtbot.addWidget(w)
     w.show()
     qtbot.waitExposed(w)
@@ -55,8 +61,12 @@ def _view_point(canvas, x, y):
     return canvas.mapFromScene(float(x), float(-y))
 
 
-def test_dragging_a_shape_moves_it_and_updates_the_decomposition(window, qtbot):
+@pytest.mark.parametrize("slow", [False, True])
+def test_dragging_a_shape_moves_it_and_updates_the_decomposition(window, qtbot, slow):
     canvas = window.canvas
+    if slow:  # as on a loaded machine: the morph is computed in the background
+        window.recompute.slow_seconds = 0.0
+        window.model.compute_seconds = 1.0
     core_before = window.model.decomposition.core.copy()
     start = _view_point(canvas, 5.0, 5.0)  # inside the target only
     end = start + QPoint(-40, 0)
@@ -66,8 +76,11 @@ def test_dragging_a_shape_moves_it_and_updates_the_decomposition(window, qtbot):
     QTest.mouseRelease(canvas.viewport(), Qt.LeftButton, Qt.NoModifier, end)
     p = window.model.placement("target")
     assert p.dx < 0 and p.dy == pytest.approx(0.0, abs=1e-9)
-    assert not np.allclose(window.model.decomposition.core, core_before)  # the core grew
+    qtbot.waitUntil(lambda: not window.model.defer, timeout=5000)  # the result of this state
+    core = window.model.decomposition.core
+    assert Polygon(core).area == pytest.approx(4.0 - 2.0 * p.dx)  # the core grew to the left
     window.model.undo()  # one drag, one undo step
+    qtbot.waitUntil(lambda: not window.model.defer, timeout=5000)
     np.testing.assert_allclose(window.model.decomposition.core, core_before)
 
 
@@ -227,14 +240,26 @@ def test_side_by_side_follows_time_and_its_own_method(window):
 
 
 def test_crossing_frames_are_marked_on_the_timeline(window):
-    from ..conftest import circle, star
+    from growmorph.examples import example_pair
 
-    window.model.set_shape("source", circle(30))
-    window.model.set_shape("target", star(7, 0.4, 1.8, 0.3))
+    source, target = example_pair("spiral")  # projection growing crosses in frames 1..13
+    window.model.set_shape("source", source)
+    window.model.set_shape("target", target)
     window.model.set_option("method", "projection")
-    flags = window.model.crossing_frames() > 0
-    assert window.strip.flags == flags.tolist() and len(window.strip.flags) == 21
-    window.strip.repaint()  # paints without error
+    flags = window.strip.flags
+    assert len(flags) == 21 and flags[0] is False and flags[-1] is False
+    assert 5 <= sum(flags) < 19  # some frames cross, and some do not
+    assert flags == (window.model.crossing_frames() > 0).tolist()
+    assert window.crossings.text() == f"{sum(flags)} of 19 frames cross"
+    # the strip paints red exactly over the frames that cross
+    img = window.strip.grab().toImage()
+    w = img.width()
+    for k, flag in enumerate(flags):
+        x = min(max(round(w * k / 20), 1), w - 2)
+        red = QColor(img.pixel(x, img.height() // 2))
+        assert (red.red() > 180 and red.green() < 80) == flag, k
+    window.model.set_option("method", "perimeter")  # the spiral arm, followed: no crossing
+    assert window.strip.flags == [False] * 21 and window.crossings.text() == "0 of 19 frames cross"
 
 
 def test_handles_scale_and_rotate_the_selected_shape(window):
@@ -310,3 +335,148 @@ def test_dropping_svg_files_imports_them(qtbot, tmp_path):
     w.dropEvent(event)
     assert w.model.ready and w.model.morph is not None
     assert len(w.model.decomposition.parts) == 1  # the spiral arm grows out of the disc
+
+
+def test_a_dropped_part_method_is_shown_and_undo_brings_it_back(window):
+    from .test_model import COMB, SOURCE
+
+    m = window.model
+    m.set_shape("source", SOURCE)
+    m.set_shape("target", COMB)
+    window.parts.setCurrentRow(2)  # the right-hand tooth
+    window.part_method.setCurrentIndex(window.part_method.findData("projection"))
+    assert m.part_methods == {2: "projection"}
+    assert window.parts.item(2).text() == "2: growing, projection (set)"
+    assert window.dropped.text() == ""
+    m.move("target", 0.0, -1.5)  # the teeth sink into the source
+    assert m.part_methods == {} and window.dropped.text() == (
+        "Not applied, their part is gone: projection (set on growing part 2) "
+        "(undo brings the part back)")
+    assert not any("(set)" in window.parts.item(i).text() for i in range(window.parts.count()))
+    m.undo()
+    assert window.dropped.text() == "" and m.part_methods == {2: "projection"}
+
+
+def test_setting_a_part_that_does_not_exist_is_refused_in_the_banner(window):
+    window.parts.setCurrentRow(0)
+    window.model.move("target", 50, 0)  # no overlap: no parts
+    window._part_method_from(0)  # as if the combo still pointed at part 0
+    assert window.model.part_choices == ()
+
+
+@pytest.mark.parametrize("meta, text", [
+    ({"certified": True, "first_invalid_t": None}, "certified"),
+    ({"certified": False, "first_invalid_t": 0.371}, "first crossing at t = 0.37"),
+    ({}, ""),  # before the library certifies morphs
+])
+def test_the_certificate_badge(window, monkeypatch, meta, text):
+    import growmorph
+
+    real = growmorph.morph
+
+    def certified(*args, **kwargs):
+        m = real(*args, **kwargs)
+        # a plain dict: the library's meta computes the certificate when it is asked for
+        m.meta = {k: v for k, v in dict(m.meta).items()
+                  if k not in ("certified", "first_invalid_t", "validity")}
+        m.meta.update(meta)
+        return m
+
+    monkeypatch.setattr(growmorph, "morph", certified)
+    window.model.move("target", 0.1, 0.0)
+    if meta:  # known with the morph: shown at once
+        assert window.certificate.text() == text
+    window.recompute.wait()
+    assert window.certificate.text() == text
+    # beside the crossing count, right of the timeline
+    assert window.certificate.geometry().left() >= window.crossings.geometry().right()
+
+
+def test_the_librarys_certificate_is_computed_in_the_background_and_shown(window, qtbot):
+    import growmorph.api
+
+    m = window.model
+    m.set_option("method", "perimeter")
+    m.set_shape("source", read_shape(EXAMPLES / "horns-source.svg"))
+    m.set_shape("target", read_shape(EXAMPLES / "horns-target.svg"))
+    morph = growmorph.api.morph(m.placed("source"), m.placed("target"), method="perimeter")
+    if morph.meta.get("certified") is None:  # a library without certificates: no badge
+        window.recompute.wait()
+        assert window.certificate.text() == ""
+        return
+    want = ("certified" if morph.meta["certified"] else
+            f"first crossing at t = {morph.meta['first_invalid_t']:.2f}")
+    qtbot.waitUntil(lambda: window.certificate.text() == want, timeout=10_000)
+    assert "certified" in m.morph.meta  # computed on the morph the editor shows
+
+
+def test_the_parts_label_is_not_cut_off(window):
+    from PySide6.QtCore import QRect
+
+    label = window.parts_label
+    need = label.fontMetrics().boundingRect(QRect(0, 0, label.width(), 10_000),
+                                            int(Qt.TextWordWrap), label.text())
+    assert need.width() <= label.width() and need.height() <= label.height()
+
+
+def test_headless_command_says_why_it_fails(tmp_path, qapp, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert main(["--screenshot", "nodir/x.png"]) == 1
+    assert capsys.readouterr().err == (
+        "growmorph-editor: error: cannot write nodir/x.png: the folder nodir does not exist; "
+        "create it first or write somewhere else\n")
+    for bad in ("5", "-0.1", "nan", "soon"):
+        with pytest.raises(SystemExit) as exit_:
+            main(["--time", bad, "--screenshot", "x.png"])
+        assert exit_.value.code == 2
+        assert ("argument --time: expected a time from 0 to 1 (0: the source, 1: the target), "
+                f"got '{bad}'") in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["--method", "nope"])
+    assert "invalid choice: 'nope'" in capsys.readouterr().err
+    assert not (tmp_path / "x.png").exists()
+    # the project is an input: a screenshot never replaces it
+    project = tmp_path / "p.growmorph.json"
+    EditorModel().save(project)
+    before = project.read_bytes()
+    assert main([str(project), "--screenshot", str(project)]) == 1
+    assert "it is the input" in capsys.readouterr().err and project.read_bytes() == before
+    svg = tmp_path / "s.svg"
+    svg.write_bytes((EXAMPLES / "horns-source.svg").read_bytes())
+    assert main(["--source", str(svg), "--save", str(svg)]) == 1  # not over an input SVG
+    assert "it is the input" in capsys.readouterr().err
+    assert svg.read_bytes() == (EXAMPLES / "horns-source.svg").read_bytes()
+    assert main([str(project), "--save", str(project), "--screenshot", "x.png"]) == 0
+
+
+def test_screenshots_and_exports_go_through_the_one_writer(window, tmp_path, monkeypatch):
+    import stat
+
+    old = __import__("os").umask(0o022)
+    try:
+        shot = window.screenshot(tmp_path / "s.png")
+        assert stat.S_IMODE(shot.stat().st_mode) == 0o644
+        assert shot.read_bytes().startswith(b"\x89PNG")
+        window.path = str(tmp_path / "p.growmorph.json")
+        window.save()
+        before = (tmp_path / "p.growmorph.json").read_bytes()
+        assert stat.S_IMODE((tmp_path / "p.growmorph.json").stat().st_mode) == 0o644
+        assert window.export("svg", window.path, frames=3) is None  # never over the project
+        assert "it is the input" in window.banner.text()
+        assert (tmp_path / "p.growmorph.json").read_bytes() == before
+    finally:
+        __import__("os").umask(old)
+
+
+def test_exports_and_saves_never_replace_an_imported_svg(window, tmp_path):
+    svg = tmp_path / "shape.svg"
+    svg.write_bytes((EXAMPLES / "spiral-target.svg").read_bytes())
+    before = svg.read_bytes()
+    assert window.import_svg("target", str(svg)) is None and window.imported == {
+        "target": str(svg)}
+    for kind in ("svg", "png", "gif"):
+        assert window.export(kind, svg, frames=3) is None
+        assert "it is the input" in window.banner.text()
+    assert window.save(str(svg)) is None and svg.read_bytes() == before
+    assert window.save(str(tmp_path / "p.growmorph.json")) is not None
+    assert window.save() is not None  # saving the project again is fine

@@ -5,7 +5,8 @@ import pytest
 from PIL import Image
 
 import growmorph
-from growmorph import GrowmorphError
+from growmorph import GrowmorphError, InvalidOptionError
+from growmorph.errors import WriteError
 from growmorph.io import morph_json
 from growmorph.io.raster import filmstrip_png, render_frames, write_gif
 
@@ -62,3 +63,48 @@ def test_json_errors(tmp_path):
     data["version"] = 99
     with pytest.raises(GrowmorphError, match="version 99"):
         morph_json.from_dict(data)
+
+
+@pytest.mark.parametrize("options, message", [
+    ({"frames": 1}, "frames: expected a whole number >= 2, got 1"),
+    ({"colours": 1}, "colours: expected a whole number from 2 to 256, got 1"),
+    ({"size": 0}, "size: expected a whole number from 1 to 8192, got 0"),
+    ({"duration": -1}, "duration: expected a number > 0, got -1"),
+    ({"fps": 0}, "fps: expected a number > 0"),
+    ({"fill": "notacolour"}, "fill: 'notacolour' is not a colour"),
+    ({"background": "none"}, "background: a colour is needed here"),
+])
+def test_gif_options_are_growmorph_errors_and_nothing_is_written(tmp_path, options, message):
+    with pytest.raises(InvalidOptionError, match=message):
+        write_gif(a_morph(), tmp_path / "m.gif", **{"frames": 3, **options}, progress=False)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_png_options_and_targets(tmp_path):
+    with pytest.raises(InvalidOptionError, match="n: expected a whole number from 1 to 100"):
+        filmstrip_png(a_morph(), tmp_path / "f.png", n=0)
+    with pytest.raises(InvalidOptionError, match="fill"):
+        filmstrip_png(a_morph(), tmp_path / "f.png", fill="nope")
+    with pytest.raises(WriteError, match="the folder .*missing does not exist"):
+        filmstrip_png(a_morph(), tmp_path / "missing" / "f.png")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_gif_png_and_json_to_standard_output(capsysbinary):
+    m = a_morph()
+    assert write_gif(m, "-", frames=2, size=20, progress=False) == "-"
+    assert capsysbinary.readouterr().out.startswith(b"GIF89a")
+    filmstrip_png(m, "-", n=2)
+    assert capsysbinary.readouterr().out.startswith(b"\x89PNG")
+    morph_json.save(m, "-")
+    assert json.loads(capsysbinary.readouterr().out)["format"] == "growmorph-morph"
+
+
+def test_json_errors_name_the_file(tmp_path):
+    bad = tmp_path / "m.json"
+    bad.write_text('{"format": "growmorph-morph", "version": 1}')
+    with pytest.raises(GrowmorphError, match=r"m\.json: cannot read the morph description") as err:
+        morph_json.load(bad)
+    assert isinstance(err.value.__cause__, GrowmorphError)
+    with pytest.raises(GrowmorphError, match=r"cannot read .*nothere\.json: No such file"):
+        morph_json.load(tmp_path / "nothere.json")

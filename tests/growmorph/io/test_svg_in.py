@@ -1,3 +1,5 @@
+import re
+
 import numpy as np
 import pytest
 from shapely.geometry import Polygon
@@ -95,9 +97,9 @@ EXTERNAL = """<?xml version="1.0"?>
     (BILLION_LAUGHS, "unsafe"),
     (EXTERNAL, "unsafe"),
     ("<svg><path d='M0 0'", "malformed"),
-    (svg('<path d="M 0 0 L 1 x Z"/>'), "bad path data"),
+    (svg('<path d="M 0 0 L 1 x Z"/>'), "unknown path command 'x'"),
     (svg('<path d="M 0 0 L 1"/>'), "bad path data"),
-    (svg('<path d="M nan 0 L 1 1 L 0 1 Z"/>'), "non-finite|bad path"),
+    (svg('<path d="M nan 0 L 1 1 L 0 1 Z"/>'), "non-finite|bad path|unknown path command"),
     (svg('<polyline points="0,0 1,0 1,1"/>'), "no closed shape"),
     (svg(""), "no closed shape"),
     ("<html xmlns='http://www.w3.org/1999/xhtml'></html>", "not an SVG"),
@@ -129,5 +131,40 @@ def test_file_hash_id_and_self_intersecting_outline(tmp_path):
     f.write_text(svg('<polygon id="bow" points="0,0 2,2 2,0 0,2 -1,1"/>'
                      '<rect id="ok" width="2" height="1"/>'))
     assert len(read_shape(f"{f}#ok")) == 4
-    with pytest.raises(InvalidShapeError, match="not simple"):
+    with pytest.raises(InvalidShapeError, match=r"s\.svg: bow crosses itself at \(1, 1\)"):
         read_shape(f"{f}#bow")
+
+
+@pytest.mark.parametrize("points, at", [
+    ("0,0 2,2 2,0 0,2", "(1, 1)"),  # a symmetric bow tie: zero signed area, still a crossing
+    ("0,0 4,0 4,4 2,-2", "(2.66667, 0)"),
+])
+def test_bow_ties_are_reported_as_crossing_where_they_cross(points, at):
+    with pytest.raises(InvalidShapeError, match="crosses itself at " + re.escape(at)):
+        read_shape(svg(f'<polygon id="bow" points="{points}"/>'))
+
+
+@pytest.mark.parametrize("d, command", [
+    ("M0 0 L10 0 K 10 10 Z", "K"),
+    ("M0 0 L10 0 L10 10 Z junk", "j"),
+    ("M0 0 L10 0 L 10 10 # Z", "#"),
+])
+def test_an_unknown_path_command_is_an_error(d, command):
+    with pytest.raises(SvgError, match=f"unknown path command '{re.escape(command)}'"):
+        read_shape(svg(f'<path id="p" d="{d}"/>'))
+    # numbers with exponents and every real command still parse
+    ring = read_shape(svg('<path d="M0 0 L1e1 0 l0 1E1 H0 v-5 q0 -2 0 -5 z"/>'))
+    assert Polygon(ring).area == pytest.approx(100.0)
+
+
+def test_messages_name_the_file(tmp_path):
+    f = tmp_path / "holes.svg"
+    f.write_text(svg('<path d="M0 0H10V10H0Z M2 2H4V4H2Z"/>'))
+    with pytest.raises(UnsupportedShapeError, match=r"^.*holes\.svg: path\[0\] has 2 subpaths"):
+        read_shape(f)
+    f.write_text(svg('<path id="p" d="M0 0 L 1 1 Q"/>'))
+    with pytest.raises(SvgError, match=r"holes\.svg: p: bad path data"):
+        read_shape(f)
+    f.write_text(svg('<rect id="p" width="1" height="1"/>'))
+    with pytest.raises(SvgError, match=r"holes\.svg: no shape with id 'x' \(ids in the file: p\)"):
+        read_shape(f"{f}#x")

@@ -2,8 +2,10 @@ import re
 import xml.etree.ElementTree as ET
 
 import numpy as np
+import pytest
 
 import growmorph
+from growmorph.errors import GrowmorphError, InvalidOptionError
 from growmorph.io.svg_out import animated_svg, decomposition_svg, fit_morph, static_svg
 
 from ...conftest import circle, star
@@ -64,3 +66,35 @@ def test_static_svg_fit_scales_into_the_square():
     d = root.find("s:path", NS).get("d")
     coords = np.array(re.findall(r"-?\d+(?:\.\d+)?", d), float)
     assert coords.min() >= 0 and coords.max() <= 200
+
+
+@pytest.mark.parametrize("options, message", [
+    ({"frames": 1}, "frames: expected a whole number >= 2, got 1"),
+    ({"frames": 2.5}, "frames: expected a whole number"),
+    ({"precision": -3}, "precision: expected a whole number from 0 to 12, got -3"),
+    ({"duration": 0}, "duration: expected a number > 0, got 0"),
+    ({"duration": float("inf")}, "duration: expected a number > 0"),
+    ({"size": 0}, "size: expected a number > 0, got 0"),
+    ({"fill": "notacolour"}, "fill: 'notacolour' is not a colour"),
+    ({"fill": '"/><script>'}, "is not a colour"),  # nothing reaches the XML unchecked
+    ({"stroke": (1, 2, 300)}, "stroke: .* is not a colour"),
+    ({"background": "#ff000080"}, "background: '#ff000080' is translucent"),
+])
+def test_bad_options_are_growmorph_errors(options, message):
+    with pytest.raises(InvalidOptionError, match=message) as err:
+        animated_svg(a_morph(), **options)
+    assert isinstance(err.value, GrowmorphError)
+
+
+def test_colours_are_written_as_hex_and_none_means_none():
+    root = ET.fromstring(animated_svg(a_morph(), frames=2, fill="steelblue", stroke="none",
+                                      background=(255, 255, 0)))
+    path = root.find("s:path", NS)
+    assert path.get("fill") == "#4682b4" and path.get("stroke") == "none"
+    assert root.find("s:rect", NS).get("fill") == "#ffff00"
+    root = ET.fromstring(static_svg([circle(8)], fill=["red"], stroke=None))
+    assert root.find("s:path", NS).get("fill") == "#ff0000"
+    with pytest.raises(InvalidOptionError, match="size"):
+        static_svg([circle(8)], size=-1)
+    with pytest.raises(InvalidOptionError, match="background"):
+        decomposition_svg(a_morph().meta["decomposition"], background="nope")

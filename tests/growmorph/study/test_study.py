@@ -135,7 +135,9 @@ def test_compare_command(tmp_path, dev_pairs):
                  "--metrics", "crossings,travel"]) == 0
     for name in ("results.csv", "summary.md", "crossings.png", "travel.png", "filmstrip.png"):
         assert (out / name).stat().st_size > 0
-    assert main(["compare", str(pairs), "--methods", "nope", "--out", str(out)]) == 1
+    with pytest.raises(SystemExit) as exit_:  # an unknown method is refused at parse time
+        main(["compare", str(pairs), "--methods", "nope", "--out", str(out)])
+    assert exit_.value.code == 2
 
 
 def _random_star(rng, n):
