@@ -1,11 +1,18 @@
 """``growmorph.morph``: one entry point for every morphing method."""
 
+import inspect
+
 from .baselines import edge_angle, linear, merging, sederberg
 from .core_increment import core_increment
 from .errors import InvalidOptionError
 from .morph import Morph
 
-__all__ = ["METHODS", "morph"]
+__all__ = ["DEFAULT_METHOD", "METHODS", "morph"]
+
+#: The method of :func:`morph` when none is named: the first certified
+#: core-increment morph (see :mod:`growmorph.core_increment.auto`). The
+#: thesis's methods are one word away: ``method="perimeter"`` etc.
+DEFAULT_METHOD = "auto"
 
 #: Method names accepted by :func:`morph`, each with the function behind it.
 METHODS = {
@@ -21,7 +28,7 @@ METHODS = {
 }
 
 
-def morph(source, target, method: str = "perimeter", **options) -> Morph:
+def morph(source, target, method: str = DEFAULT_METHOD, **options) -> Morph:
     """Morph ``source`` into ``target`` with the named method.
 
     Parameters
@@ -29,8 +36,9 @@ def morph(source, target, method: str = "perimeter", **options) -> Morph:
     source, target : (N, 2) array-like or shapely.geometry.Polygon
     method : str
         One of :data:`METHODS`: the core-increment growing methods
-        ``'perimeter'``, ``'half-line'``, ``'projection'`` and ``'auto'``
-        (:func:`growmorph.core_increment`), or the baselines ``'linear'``,
+        ``'perimeter'``, ``'half-line'``, ``'projection'``, ``'geodesic'``
+        and ``'auto'`` (the default, :data:`DEFAULT_METHOD`: the first
+        certified morph; :func:`growmorph.core_increment`), or the baselines ``'linear'``,
         ``'merging'``, ``'sederberg'`` and ``'edge-angle'``
         (:mod:`growmorph.baselines`).
     **options
@@ -56,9 +64,8 @@ def morph(source, target, method: str = "perimeter", **options) -> Morph:
         raise InvalidOptionError(
             f"method: expected one of {sorted(METHODS)}, got {method!r}"
         ) from None
-    try:
-        return fn(source, target, method=method, **options)
+    try:  # check the option names first, so that a TypeError inside is a bug, not a user error
+        inspect.signature(fn).bind(source, target, method=method, **options)
     except TypeError as err:
-        if "unexpected keyword argument" not in str(err):
-            raise
-        raise InvalidOptionError(f"method {method!r}: {err}") from None
+        raise InvalidOptionError(f"method {method!r}: {err}") from err
+    return fn(source, target, method=method, **options)

@@ -341,7 +341,8 @@ def _parser():
                    help=f"growing method or baseline (default {default}); the growth "
                         f"options below apply to {', '.join(opt.growth_methods())}")
     p.add_argument("--projection-steps", type=int, default=1, choices=opt.PROJECTION_STEPS)
-    p.add_argument("--schedule", default="simultaneous", choices=opt.SCHEDULES)
+    p.add_argument("--schedule", default=None, choices=opt.SCHEDULES,
+                   help="default: the method's own (sequential for geodesic and auto)")
     p.add_argument("--timing", default="steps", choices=opt.TIMINGS)
     p.add_argument("--interpolation", default="linear", choices=opt.INTERPOLATIONS)
     p.add_argument("--resample", default=None, type=_checked(opt.resample, "resample"),

@@ -1,8 +1,10 @@
 """Intrinsic shape blending (Sederberg, Gao, Wang, Mu 1993): edge lengths and angles."""
 
+import inspect
+
 import numpy as np
 
-from ..errors import check_choice
+from ..errors import InvalidOptionError, check_choice
 from ..geometry import as_ring
 from ..morph import Morph
 from ..tolerance import tol
@@ -125,6 +127,13 @@ def edge_angle(source, target, method: str = "edge-angle", correspondence_method
     check_choice("correspondence_method", correspondence_method, CORRESPONDENCES)
     a = as_ring(source, "source")
     b = as_ring(target, "target")
+    pairing = correspondence if correspondence_method == "sederberg" else merging
+    try:  # the options go to the pairing method: check them the same way as for it
+        inspect.signature(pairing).bind(a, b, **options)
+    except TypeError as err:
+        raise InvalidOptionError(
+            f"method 'edge-angle' with correspondence_method={correspondence_method!r}: {err}"
+        ) from err
     if correspondence_method == "sederberg":
         i, j, work = correspondence(a, b, **options)
         start, end = a[i], b[j]

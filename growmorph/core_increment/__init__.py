@@ -62,10 +62,22 @@ def _method_name(method, projection_steps):
     return method
 
 
+def default_schedule(method: str) -> str:
+    """The schedule used when none is asked for.
+
+    The thesis's methods run all parts at once (``'simultaneous'``, as in
+    8.2); geodesic growth and ``auto`` run the vanishing parts first
+    (``'sequential'``): a piece of the intersection that is not the core
+    belongs to a vanishing and a growing part, which would otherwise sweep
+    through each other.
+    """
+    return "sequential" if method in ("geodesic", "auto") else "simultaneous"
+
+
 def core_increment(source, target, method: str = "perimeter", *, core=None,
                    part_methods=None, projection_steps: int = 1, resample=None,
                    timing: str = "steps", interpolation: str = "linear",
-                   schedule: str = "simultaneous") -> PathMorph:
+                   schedule: str | None = None) -> PathMorph:
     """Core-increment morph of two overlapping simple polygons.
 
     Parameters
@@ -73,13 +85,13 @@ def core_increment(source, target, method: str = "perimeter", *, core=None,
     source, target : (N, 2) array-like or shapely.geometry.Polygon
         Simple polygons that overlap. Their mutual position is the main
         control: the overlap is the core that stays fixed.
-    method : {'perimeter', 'half-line', 'projection', 'auto'}
-        Growing method for every part (8.2.2-8.2.4). ``'auto'`` picks per
-        part the method whose frames (21, core plus that part alone) have
-        the fewest with proper crossings, then the least vertex travel; if
-        the whole morph still has crossings, one greedy pass over the parts
-        (largest first) keeps any change that lowers the whole morph's count
-        (then travel). It costs a few dozen evaluations of the morph.
+    method : {'perimeter', 'half-line', 'projection', 'geodesic', 'auto'}
+        Growing method for every part: the thesis's (8.2.2-8.2.4), geodesic
+        growth (:mod:`.geodesic`: every vertex on its shortest path inside
+        the part, the frame a sampling of the distance's sublevel set), or
+        ``'auto'``: the first *certified* morph (:func:`growmorph.validity`)
+        of a fixed list of tries (:mod:`.auto`); then ``meta["certified"]``
+        and ``meta["first_invalid_t"]`` are filled in.
     core : None, int or (x, y), optional
         Which piece of the intersection is the core (default: the largest).
     part_methods : dict, optional
@@ -95,8 +107,9 @@ def core_increment(source, target, method: str = "perimeter", *, core=None,
         Equal time per topological step, or equal speed (see :mod:`.merge`).
     interpolation : {'linear', 'cubic'}
         Between knots: straight, or shape-preserving cubic (PCHIP).
-    schedule : {'simultaneous', 'sequential'}
-        All parts at once (the thesis) or vanishing first, then growing.
+    schedule : {None, 'simultaneous', 'sequential'}
+        All parts at once (the thesis) or vanishing first, then growing;
+        None: the method's default (:func:`default_schedule`).
 
     Returns
     -------
@@ -123,7 +136,8 @@ def core_increment(source, target, method: str = "perimeter", *, core=None,
     check_choice("method", method, (*GROWING_METHODS[:3], "geodesic", "auto"))
     check_choice("projection_steps", projection_steps, (1, 2))
     check_choice("timing", timing, TIMINGS)
-    check_choice("schedule", schedule, SCHEDULES)
+    if schedule is not None:
+        check_choice("schedule", schedule, SCHEDULES)
     a = as_ring(source, "source")
     b = as_ring(target, "target")
     length = _resample_length(resample, a, b)
@@ -150,7 +164,8 @@ def core_increment(source, target, method: str = "perimeter", *, core=None,
             dec, auto_ids, growth, chosen, source=a, target=b, timing=timing,
             schedule=schedule, interpolation=interpolation)
     else:
-        paths, schedule_used = merge(dec, growth, timing, schedule), schedule
+        schedule_used = schedule or default_schedule(method)
+        paths = merge(dec, growth, timing, schedule_used)
     meta = {
         "decomposition": dec,
         "part_methods": chosen,

@@ -6,14 +6,14 @@ outline is simple for every t, and every sampled frame is valid for GEOS)
 wherever one of the tries is. The tries, in order, for the parts left to
 auto (parts named in ``part_methods`` keep their method in every try):
 
-1. geodesic growth, with the schedule asked for;
-2. geodesic growth, sequential schedule (vanishing parts and growing parts
-   that overlap in space then no longer overlap in time);
+1. geodesic growth with the schedule asked for, if one is;
+2. geodesic growth, sequential schedule (the default: vanishing parts and
+   growing parts that overlap in space then no longer overlap in time);
 3. geodesic growth on twice as dense a C1, sequential (shorter chords on the
    front);
-4. the thesis's methods chosen per part (fewest crossing frames of the part
-   alone, then least travel, then one greedy pass over the whole morph),
-   sequential, then with the schedule asked for.
+4. the thesis's methods and geodesic chosen per part (fewest crossing frames
+   of the part alone, then least travel, then one greedy pass over the whole
+   morph), sequential, then with the schedule asked for.
 
 The first certified try wins; when none is, the one whose first invalid time
 is latest. The result is deterministic for the same input.
@@ -92,7 +92,7 @@ def choose(dec: Decomposition, auto_ids, growth: dict, chosen: dict, *, source, 
                               closed=dec.parts[pid].contact == "cut", density=density)
                 for pid in auto_ids}
 
-    schedules = [schedule] + (["sequential"] if schedule != "sequential" else [])
+    schedules = ["sequential"] if schedule in (None, "sequential") else [schedule, "sequential"]
     tried = []
     geo = geodesic_growth(1.0)
     names = {pid: "geodesic" for pid in auto_ids}

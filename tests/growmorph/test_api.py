@@ -36,7 +36,7 @@ def test_at_scalar_and_array_and_frames_of_times():
 
 
 def test_repr_svg_is_a_filmstrip():
-    m = growmorph.morph(square(), square(1, 1))
+    m = growmorph.morph(square(), square(1, 1), method="perimeter")
     svg = m._repr_svg_()
     assert svg.startswith("<svg") and svg.count("<path") == 5
     assert "method='perimeter'" in repr(m)

@@ -105,9 +105,9 @@ def test_convex_parts_grow_without_crossings_by_projection():
 
 def test_part_methods_override_one_part():
     a, b = PAIRS["star-circle"]
-    base = growmorph.morph(a, b)
+    base = growmorph.morph(a, b, method="perimeter")
     pid = base.meta["decomposition"].parts[0].id
-    m = growmorph.morph(a, b, part_methods={pid: "projection-2"})
+    m = growmorph.morph(a, b, method="perimeter", part_methods={pid: "projection-2"})
     assert m.meta["part_methods"][pid] == "projection-2"
     assert all(v == "perimeter" for k, v in m.meta["part_methods"].items() if k != pid)
     assert not np.allclose(m.frames(5)[2], base.frames(5)[2])

@@ -66,6 +66,7 @@ def test_observers_and_time_is_not_an_edit():
 
 def test_part_methods_change_the_morph():
     m = loaded()
+    m.set_option("method", "perimeter")  # vertex counts then stay equal across the part methods
     before = m.frame(0.5).copy()
     m.set_part_method(0, "projection-2")
     assert m.morph.meta["part_methods"][0] == "projection-2"
@@ -110,6 +111,7 @@ def test_save_load_round_trip_and_broken_files(tmp_path):
 
 def test_part_methods_of_parts_that_no_longer_exist_are_dropped():
     m = loaded()
+    m.set_option("method", "perimeter")
     kinds = [p.kind for p in m.decomposition.parts]
     m.set_part_method(kinds.index("vanish"), "projection")  # two parts now
     m.set_shape("target", square(-1, -1, 4))  # the source inside the target: one (cut) part

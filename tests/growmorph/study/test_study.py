@@ -90,7 +90,8 @@ def test_growth_containment_of_a_sequential_morph():
     assert c["vanish_monotonic"] and c["grow_monotonic"]
     # Perimeter paths slide along the core's outline; the chord between the two
     # sliding fronts cuts the core's corner for a while (the thesis's "straight top").
-    c = M.growth_containment(growmorph.morph(square(), square(1, 1), schedule="sequential"), 11)
+    c = M.growth_containment(growmorph.morph(square(), square(1, 1), method="perimeter",
+                                             schedule="sequential"), 11)
     assert c["core_covered"] < 0.95
     assert M.growth_containment(growmorph.morph(square(), square(1, 1), method="linear")) == {}
 
