@@ -1,0 +1,99 @@
+"""The validity certificate: exact crossing times, GEOS-valid frames, and its home in meta."""
+
+import numpy as np
+import pytest
+
+import growmorph
+from growmorph import PathMorph, VertexPaths, invalid_frames, validity
+from growmorph.certificate import first_crossing_time
+
+from ..conftest import square, star
+
+
+def straight(a, b):
+    """The linear morph a -> b as vertex paths."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    vp = VertexPaths(np.tile([0.0, 1.0], (len(a), 1)), np.stack([a, b], axis=1))
+    return PathMorph(a, b, vp, "linear")
+
+
+def test_a_vertex_crossing_an_edge_is_found_at_its_exact_time():
+    sq = square(0, 0, 1)
+    end = sq.copy()
+    end[2] = [-1.0, 0.5]  # vertex 2 = (1 - 2t, 1 - t/2) meets the edge x = 0 at t = 1/2
+    v = validity(straight(sq, end))
+    assert not v.certified and v.reason == "crossing"
+    assert v.first_crossing_t == pytest.approx(0.5, abs=1e-12)
+    assert v.first_invalid_t == pytest.approx(0.5, abs=1e-12)
+
+
+def test_a_crossing_between_two_frames_is_not_missed():
+    # a thin spike that pokes through the opposite edge and back within 0.01 of time
+    a = np.array([[0, 0], [4, 0], [4, 1], [2.2, 1], [2, 0.9], [1.8, 1], [0, 1]], float)
+    times = np.tile([0.0, 0.5, 1.0], (7, 1))
+    pts = np.repeat(a[:, None], 3, axis=1)
+    pts[4, 1] = [2.0, -0.005]  # at t = 0.5 vertex 4 is just below the bottom edge
+    m = PathMorph(a, a, VertexPaths(times, pts), "linear")
+    t = first_crossing_time(m)
+    assert t == pytest.approx(0.5 * 0.9 / 0.905, rel=1e-9)
+    assert not invalid_frames(m.frames(np.linspace(0, 1, 20))).any()  # 20 frames miss it
+    assert validity(m).first_invalid_t == pytest.approx(t)
+
+
+def test_certificate_agrees_with_dense_sampling_on_random_linear_morphs():
+    rng = np.random.default_rng(3)
+    for _ in range(25):
+        a = star(6, 0.5, 1.0) + rng.normal(0, 0.05, (12, 2))
+        b = star(6, 0.5, 1.0, phase=rng.uniform(0, 2)) + rng.normal(0, 0.3, (12, 2))
+        m = straight(a, b)
+        t = first_crossing_time(m)
+        ts = np.linspace(0, 1, 2001)
+        hit = np.flatnonzero(growmorph.crossing_frames(m.frames(ts), inner_only=False))
+        if len(hit):
+            assert t is not None and t <= ts[hit[0]] + 1e-12
+        if t is not None and t < 0.999:  # the crossing lasts: sampling finds it soon after
+            later = ts[(ts > t) & (ts < t + 0.02)]
+            assert growmorph.crossing_frames(m.frames(later), inner_only=False).any() or \
+                len(hit) == 0
+
+
+def test_touching_and_spikes_make_frames_invalid_stacked_vertices_do_not():
+    sq = square(0, 0, 2)
+    stacked = np.array([[0, 0], [2, 0], [2, 0], [2, 0], [2, 2], [0, 2]], float)
+    spike = np.array([[0, 0], [2, 0], [3, 0], [2, 0], [2, 2], [0, 2]], float)  # out and back
+    touch = np.array([[0, 0], [2, 0], [2, 2], [1, 0], [0, 2]], float)  # vertex on an edge
+    bow = np.array([[0, 0], [2, 2], [2, 0], [0, 2]], float)
+    frames = np.stack([np.vstack([sq, sq[-1:], sq[-1:]]), stacked, spike,
+                       np.vstack([touch, touch[-1:]]), np.vstack([bow, bow[-1:], bow[-1:]])])
+    np.testing.assert_array_equal(invalid_frames(frames), [False, False, True, True, True])
+
+
+def test_a_collapsed_frame_is_invalid():
+    frames = np.zeros((1, 5, 2))
+    assert invalid_frames(frames).tolist() == [True]
+
+
+def test_perimeter_touches_the_core_and_geodesic_is_certified():
+    a, b = square(), square(1, 1)
+    per = validity(growmorph.morph(a, b, method="perimeter"))
+    assert not per.certified and per.first_crossing_t is None  # touching, not crossing
+    assert "Self-intersection" in per.reason and 0 < per.first_invalid_t < 1
+    assert validity(growmorph.morph(a, b, method="geodesic")).certified
+
+
+def test_meta_holds_the_certificate_computed_on_first_use():
+    m = growmorph.morph(square(), square(1, 1), method="perimeter")
+    assert "certified" not in dict.keys(m.meta)  # nothing computed yet
+    assert m.meta.get("certified") is False
+    assert m.meta["first_invalid_t"] == m.meta["validity"].first_invalid_t
+    assert m.meta.get("no such key", 7) == 7
+    with pytest.raises(KeyError):
+        m.meta["no such key"]
+
+
+def test_the_default_morph_is_certified_and_says_so():
+    m = growmorph.morph(star(7, 0.5, 1.2), square(-0.6, -0.6, 1.2))
+    assert m.method == "auto"
+    assert m.meta["certified"] is True and m.meta["first_invalid_t"] is None
+    assert set(m.meta["part_methods"].values()) == {"geodesic"}
+    assert m.meta["schedule"] == "sequential"
