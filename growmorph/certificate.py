@@ -32,6 +32,7 @@ from typing import NamedTuple
 import numpy as np
 import shapely
 
+from .geometry import box_pairs
 from .tolerance import scale_of, tol
 
 #: Time slabs of the broad phase (more: smaller boxes, more of them).
@@ -201,7 +202,7 @@ def first_crossing_time(morph, eps: float | None = None):
     for vsel, esel in ((v_moves, e_real), (~v_moves, e_real & e_moves)):
         vi, ei = np.flatnonzero(vsel), np.flatnonzero(esel)
         if len(vi) and len(ei):
-            a, b = _box_pairs(vlo[vi], vhi[vi], elo[ei], ehi[ei])
+            a, b = box_pairs(vlo[vi], vhi[vi], elo[ei], ehi[ei])
             found.append((vi[a], ei[b]))
     if not found:
         return None
@@ -246,26 +247,6 @@ def first_crossing_time(morph, eps: float | None = None):
     if not crossing.any():
         return None
     return float(t[crossing].min())
-
-
-def _box_pairs(alo, ahi, blo, bhi):
-    """Index pairs (i, j) of boxes ``a[i]`` and ``b[j]`` that meet (sweep in x)."""
-    order = np.argsort(blo[:, 0], kind="stable")
-    bx = blo[order, 0]
-    # b boxes that start before an a box may still reach into it
-    reach = float((bhi[:, 0] - blo[:, 0]).max())
-    first = np.searchsorted(bx, alo[:, 0] - reach, side="left")
-    last = np.searchsorted(bx, ahi[:, 0], side="right")
-    counts = np.maximum(last - first, 0)
-    total = int(counts.sum())
-    if total == 0:
-        return np.empty(0, np.int64), np.empty(0, np.int64)
-    i = np.repeat(np.arange(len(alo)), counts)
-    j = order[np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts)
-              + np.repeat(first, counts)]
-    keep = ((blo[j, 0] <= ahi[i, 0]) & (alo[i, 0] <= bhi[j, 0])
-            & (blo[j, 1] <= ahi[i, 1]) & (alo[i, 1] <= bhi[j, 1]))
-    return i[keep], j[keep]
 
 
 def _contact_roots(q0, q1, a0, a1, b0, b1, eps, scale):

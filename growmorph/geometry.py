@@ -15,6 +15,7 @@ from .tolerance import scale_of, tol
 
 __all__ = [
     "as_ring",
+    "box_pairs",
     "crossing_frames",
     "proper_crossings",
     "resample",
@@ -191,6 +192,37 @@ def _crossing_pairs(ring, scale, period=None):
         ((o3 > eps_b) & (o4 < -eps_b)) | ((o3 < -eps_b) & (o4 > eps_b))
     )
     return np.column_stack([a[proper], b[proper]])
+
+
+def box_pairs(alo, ahi, blo, bhi):
+    """Index pairs ``(i, j)`` of the boxes ``a[i]`` and ``b[j]`` that meet.
+
+    Boxes are ``(n, 2)`` lower and upper corners; closed boxes, so touching
+    counts. A sweep in x: the b boxes sorted by their left side, each a box
+    takes those starting within its x range (less the longest b box).
+
+    Examples
+    --------
+    >>> lo = np.array([[0.0, 0.0], [5.0, 5.0]]); hi = lo + 1
+    >>> [x.tolist() for x in box_pairs(lo, hi, np.array([[0.5, 0.5]]), np.array([[2.0, 2.0]]))]
+    [[0], [0]]
+    """
+    order = np.argsort(blo[:, 0], kind="stable")
+    bx = blo[order, 0]
+    # b boxes that start before an a box may still reach into it
+    reach = float((bhi[:, 0] - blo[:, 0]).max())
+    first = np.searchsorted(bx, alo[:, 0] - reach, side="left")
+    last = np.searchsorted(bx, ahi[:, 0], side="right")
+    counts = np.maximum(last - first, 0)
+    total = int(counts.sum())
+    if total == 0:
+        return np.empty(0, np.int64), np.empty(0, np.int64)
+    i = np.repeat(np.arange(len(alo)), counts)
+    j = order[np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts)
+              + np.repeat(first, counts)]
+    keep = ((blo[j, 0] <= ahi[i, 0]) & (alo[i, 0] <= bhi[j, 0])
+            & (blo[j, 1] <= ahi[i, 1]) & (alo[i, 1] <= bhi[j, 1]))
+    return i[keep], j[keep]
 
 
 def proper_crossings(ring, scale: float | None = None) -> int:

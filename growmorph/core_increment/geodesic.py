@@ -43,6 +43,7 @@ passes through, and a point-in-polygon test of its midpoint.
 import numpy as np
 from scipy.sparse.csgraph import dijkstra
 
+from ..geometry import box_pairs
 from ..tolerance import TINY, scale_of
 from .growing import GrowthPaths
 
@@ -83,6 +84,8 @@ class _Region:
         d_out = self.eb - self.v
         d_in = self.v[self.prev] - self.v
         self.turn = _cross(self.v - self.v[self.prev], d_out)
+        self.elo = np.minimum(self.ea, self.eb)
+        self.ehi = np.maximum(self.ea, self.eb)
         self.wedge_out, self.wedge_in = d_out, d_in
 
     def reflex(self) -> np.ndarray:
@@ -102,48 +105,60 @@ class _Region:
     def visible(self, p, q, wp=None, wq=None) -> np.ndarray:
         """Whether segments ``p -> q`` lie in the closed region.
 
-        ``wp``/``wq`` are ``(out, in)`` wedge directions at the ends, or None for
-        ends inside the region.
+        ``wp``/``wq`` are ``(out, in)`` interior wedge directions at the ends
+        (on the boundary), or None for an end inside the region. A segment
+        that leaves both its ends into the interior wedge, crosses no edge
+        properly and passes through no boundary vertex to the outside stays
+        inside; only with an end of unknown wedge is its midpoint tested too.
         """
-        out = np.empty(len(p), bool)
-        chunk = max(1, 400_000 // max(len(self.v), 1))
-        for lo in range(0, len(p), chunk):
-            sl = slice(lo, lo + chunk)
-            out[sl] = self._visible(p[sl], q[sl],
-                                    None if wp is None else (wp[0][sl], wp[1][sl]),
-                                    None if wq is None else (wq[0][sl], wq[1][sl]))
-        return out
-
-    def _visible(self, p, q, wp, wq):
         d = q - p
         ok = np.ones(len(p), bool)
+        short = np.hypot(d[:, 0], d[:, 1]) <= self.eps_len
         if wp is not None:
-            ok &= self._in_wedge(d, *wp) | (np.hypot(d[:, 0], d[:, 1]) <= self.eps_len)
+            ok &= self._in_wedge(d, *wp) | short
         if wq is not None:
-            ok &= self._in_wedge(-d, *wq) | (np.hypot(d[:, 0], d[:, 1]) <= self.eps_len)
-        a, b = self.ea[None], self.eb[None]
-        P, Q, D = p[:, None], q[:, None], d[:, None]
+            ok &= self._in_wedge(-d, *wq) | short
+        idx = np.flatnonzero(ok & ~short)
+        if not len(idx):
+            return ok
+        # only the edges whose boxes meet the segment's can be in its way
+        pi, qi = p[idx], q[idx]
+        lo, hi = np.minimum(pi, qi), np.maximum(pi, qi)
+        si, ei = box_pairs(lo - self.eps_len, hi + self.eps_len, self.elo, self.ehi)
+        P, Q = pi[si], qi[si]
+        D = Q - P
+        a, b = self.ea[ei], self.eb[ei]
         e = b - a
         o1 = _cross(D, a - P)
         o2 = _cross(D, b - P)
         o3 = _cross(e, P - a)
         o4 = _cross(e, Q - a)
         eps = self.eps_area
-        proper = (((o1 > eps) & (o2 < -eps)) | ((o1 < -eps) & (o2 > eps))) & (
+        bad = (((o1 > eps) & (o2 < -eps)) | ((o1 < -eps) & (o2 > eps))) & (
             ((o3 > eps) & (o4 < -eps)) | ((o3 < -eps) & (o4 > eps)))
-        ok &= ~proper.any(axis=1)
-        # boundary vertices the segment passes through: it must stay inside there
-        dd = np.maximum((d * d).sum(axis=1), TINY)[:, None]
-        s = ((a - P) * D).sum(axis=2) / dd
-        on = (np.abs(o1) <= eps) & (s > 1e-9) & (s < 1 - 1e-9)
-        si, vi = np.nonzero(on & ok[:, None])
-        if len(si):
-            dv = d[si]
+        # a boundary vertex (each is the start of one edge) the segment passes
+        # through: the segment must stay inside there
+        s = (((a - P) * D).sum(axis=1)) / np.maximum((D * D).sum(axis=1), TINY)
+        on = (np.abs(o1) <= eps) & (s > 1e-9) & (s < 1 - 1e-9) & ~bad
+        if on.any():
+            k = np.flatnonzero(on)
+            dv, vi = D[k], ei[k]
             good = (self._in_wedge(dv, self.wedge_out[vi], self.wedge_in[vi])
                     & self._in_wedge(-dv, self.wedge_out[vi], self.wedge_in[vi]))
-            ok[si[~good]] = False
-        # the midpoint is inside (even-odd) or on the boundary
-        m = 0.5 * (p + q)
+            bad[k[~good]] = True
+        hit = np.zeros(len(idx), bool)
+        hit[si[bad]] = True
+        ok[idx[hit]] = False
+        if wp is None or wq is None:
+            mid = np.flatnonzero(ok)
+            if len(mid):
+                ok[mid] = self._covers(0.5 * (p[mid] + q[mid]))
+        return ok
+
+    def _covers(self, m):
+        """Whether points ``m`` are inside (even-odd) or on the boundary."""
+        a, b = self.ea[None], self.eb[None]
+        e = b - a
         my = m[:, 1][:, None]
         ay, by = a[..., 1], b[..., 1]
         up = (ay <= my) != (by <= my)
@@ -153,8 +168,7 @@ class _Region:
         el2 = np.maximum((e * e).sum(axis=2), TINY)
         t = np.clip(((m[:, None] - a) * e).sum(axis=2) / el2, 0.0, 1.0)
         near = np.hypot(*(a + t[..., None] * e - m[:, None]).transpose(2, 0, 1))
-        ok &= inside | (near.min(axis=1) <= self.eps_len)
-        return ok
+        return inside | (near.min(axis=1) <= self.eps_len)
 
 
 class _Source:
@@ -375,8 +389,14 @@ def geodesic(c1, c0, closed: bool = False, spacing: float | None = None,
     dist, via, foot, sigma = field.query(moving, wx)
     if not np.all(np.isfinite(dist)):  # a point the source cannot reach: should not happen
         dist = np.where(np.isfinite(dist), dist, 0.0)
-    paths = [field.path(moving[i], via[i], foot[i]) for i in range(len(moving))]
-    radii = [_arc(p) for p in paths]
+    # most paths are straight from C0: build those in one go
+    straight = np.stack([foot, moving], axis=1)
+    lengths = np.hypot(*(moving - foot).T)
+    paths = list(straight)
+    radii = list(np.column_stack([np.zeros(len(moving)), lengths]))
+    for i in np.flatnonzero(via >= 0):
+        paths[i] = field.path(moving[i], via[i], foot[i])
+        radii[i] = _arc(paths[i])
 
     # the C0 vertices no path starts at get one of their own
     total = source.sigma[-1]
@@ -589,72 +609,85 @@ def _share_knots(paths, radii, scale):
     that end inside its radius range, and all of them interpolate between the
     same points at the same radii.
     """
-    groups = {}
-    q = 1e-9 * scale
-    for i, p in enumerate(paths):
-        d = np.diff(p, axis=0)
-        length = np.hypot(d[:, 0], d[:, 1])
-        for k in range(len(d)):
-            if length[k] <= q:
-                continue
-            u = d[k] / length[k]
-            # one motion: the same line, direction and radius along it
-            offset = float(u[0] * p[k, 1] - u[1] * p[k, 0])
-            origin = float(radii[i][k] - u @ p[k])
-            key = (round(float(np.arctan2(u[1], u[0])) * 1e9), round(offset / q),
-                   round(origin / q))
-            groups.setdefault(key, []).append((i, k))
-    extra = {}  # (path, segment) -> [(radius, point)]
-    for members in groups.values():
-        if len(members) < 2:
-            continue
-        ends = [(radii[i][k + 1], paths[i][k + 1]) for i, k in members]
-        ends += [(radii[i][k], paths[i][k]) for i, k in members]
-        for i, k in members:
-            r0, r1 = radii[i][k], radii[i][k + 1]
-            inner = [(r, pt) for r, pt in ends if r0 < r < r1]
-            if inner:
-                extra.setdefault((i, k), []).extend(inner)
-    if not extra:
+    if not paths:
         return paths, radii
-    for i in {i for i, _ in extra}:
-        pts, rad = [paths[i][:1]], [radii[i][:1]]
-        for k in range(len(paths[i]) - 1):
-            more = sorted(extra.get((i, k), []), key=lambda e: e[0])
-            uniq = []
-            for r, pt in more:
-                if not uniq or r > uniq[-1][0]:
-                    uniq.append((r, pt))
-            if uniq:
-                pts.append(np.array([pt for _, pt in uniq]))
-                rad.append(np.array([r for r, _ in uniq]))
-            pts.append(paths[i][k + 1:k + 2])
-            rad.append(radii[i][k + 1:k + 2])
-        paths[i] = np.vstack(pts)
-        radii[i] = np.concatenate(rad)
+    lens = np.array([len(p) for p in paths])
+    pts = np.concatenate(paths)
+    rad = np.concatenate(radii)
+    owner = np.repeat(np.arange(len(paths)), lens)
+    first = np.concatenate([[0], np.cumsum(lens)[:-1]])
+    j = np.flatnonzero(owner[:-1] == owner[1:])  # segment j joins knots j and j + 1
+    d = pts[j + 1] - pts[j]
+    length = np.hypot(d[:, 0], d[:, 1])
+    q = 1e-9 * scale
+    real = length > q
+    j, d, length = j[real], d[real], length[real]
+    if len(j) < 2:
+        return paths, radii
+    u = d / length[:, None]
+    # one motion: the same line, direction and radius along it
+    offset = u[:, 0] * pts[j, 1] - u[:, 1] * pts[j, 0]
+    origin = rad[j] - (u * pts[j]).sum(axis=1)
+    keys = np.column_stack([np.round(np.arctan2(u[:, 1], u[:, 0]) * 1e9),
+                            np.round(offset / q), np.round(origin / q)]).astype(np.int64)
+    _, group, size = np.unique(keys, axis=0, return_inverse=True, return_counts=True)
+    group = group.ravel()
+    shared = size[group] > 1
+    if not shared.any():
+        return paths, radii
+    extra = {}  # path -> [(radius, point)] to insert
+    order = np.argsort(group[shared], kind="stable")
+    js, gs = j[shared][order], group[shared][order]
+    cuts = np.flatnonzero(np.diff(gs)) + 1
+    for members in np.split(js, cuts):
+        # the knots of this motion, by radius
+        kr = np.concatenate([rad[members], rad[members + 1]])
+        kp = np.concatenate([pts[members], pts[members + 1]])
+        o = np.argsort(kr, kind="stable")
+        kr, kp = kr[o], kp[o]
+        keep = np.concatenate([[True], np.diff(kr) > 0])
+        kr, kp = kr[keep], kp[keep]
+        lo = np.searchsorted(kr, rad[members], side="right")
+        hi = np.searchsorted(kr, rad[members + 1], side="left")
+        for m, a0, a1 in zip(members, lo, hi):
+            if a1 > a0:
+                extra.setdefault(int(owner[m]), []).append((int(m), kr[a0:a1], kp[a0:a1]))
+    for i, adds in extra.items():
+        base = first[i]
+        pieces_p, pieces_r, last = [], [], base
+        for m, kr, kp in sorted(adds, key=lambda e: e[0]):
+            pieces_p += [pts[last:m + 1], kp]
+            pieces_r += [rad[last:m + 1], kr]
+            last = m + 1
+        pieces_p.append(pts[last:base + lens[i]])
+        pieces_r.append(rad[last:base + lens[i]])
+        paths[i] = np.concatenate(pieces_p)
+        radii[i] = np.concatenate(pieces_r)
     return paths, radii
 
 
 def _pad(paths, radii, closed) -> GrowthPaths:
     """Padded GrowthPaths; zero-length steps dropped so knot radii increase."""
-    clean_p, clean_r = [], []
-    for p, r in zip(paths, radii):
-        keep = np.concatenate([[True], np.diff(r) > 0])
-        p, r = p[keep], r[keep]
-        if len(p) == 1:
-            p, r = np.vstack([p, p]), np.array([0.0, 0.0])
-        clean_p.append(p)
-        clean_r.append(r)
-    n = len(clean_p)
-    k = max([2] + [len(p) for p in clean_p])
-    pts = np.empty((n, k, 2))
-    rad = np.empty((n, k))
-    counts = np.empty(n, np.int64)
-    for i, (p, r) in enumerate(zip(clean_p, clean_r)):
-        c = len(p)
-        pts[i, :c], pts[i, c:] = p, p[-1]
-        rad[i, :c], rad[i, c:] = r, r[-1]
-        counts[i] = c
+    n = len(paths)
     if n == 0:
-        pts, rad = np.zeros((0, 2, 2)), np.zeros((0, 2))
-    return GrowthPaths(pts, counts, radii=rad, closed=closed)
+        return GrowthPaths(np.zeros((0, 2, 2)), np.zeros(0, np.int64),
+                           radii=np.zeros((0, 2)), closed=closed)
+    lens = np.array([len(p) for p in paths])
+    pts = np.concatenate(paths)
+    rad = np.concatenate(radii)
+    owner = np.repeat(np.arange(n), lens)
+    start = np.concatenate([[True], owner[1:] != owner[:-1]])
+    keep = start | np.concatenate([[False], np.diff(rad) > 0])
+    pts, rad, owner = pts[keep], rad[keep], owner[keep]
+    counts = np.bincount(owner, minlength=n)
+    pos = np.arange(len(owner)) - np.repeat(np.cumsum(counts) - counts, counts)
+    k = max(2, int(counts.max()))
+    out_p = np.empty((n, k, 2))
+    out_r = np.empty((n, k))
+    last = np.cumsum(counts) - 1
+    out_p[:] = pts[last][:, None]  # padding repeats the last knot
+    out_r[:] = rad[last][:, None]
+    out_p[owner, pos] = pts
+    out_r[owner, pos] = rad
+    # a path that does not move (a vertex on C0) is two equal knots
+    return GrowthPaths(out_p, np.maximum(counts, 2), radii=out_r, closed=closed)
