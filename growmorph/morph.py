@@ -93,6 +93,44 @@ class Morph:
             return self._evaluate(ts)
         return self._evaluate(np.atleast_1d(self._times(n_or_ts)).ravel())
 
+    @property
+    def rings(self) -> tuple:
+        """``(start, stop)`` slices of the M vertices, one per ring, constant over time.
+
+        Exterior rings run counter-clockwise, holes clockwise. Every method
+        here makes one ring today: ``((0, M),)``.
+        """
+        return ((0, self.n_vertices),)
+
+    def geometry(self, t):
+        """The frame at ``t`` as a shapely geometry (Polygon or MultiPolygon).
+
+        Rings are split by :attr:`rings`; repeated consecutive vertices are
+        dropped; counter-clockwise rings are exteriors, clockwise ones holes
+        of the exterior that contains them. The result is what the frame
+        fills; check ``shapely.is_valid`` for the quality standard.
+        """
+        from shapely.geometry import MultiPolygon, Polygon
+
+        from .geometry import signed_area
+
+        pts = np.asarray(self.at(float(t)))[:, :2]
+        shells, holes = [], []
+        for lo, hi in self.rings:
+            ring = pts[lo:hi]
+            ring = ring[np.any(ring != np.roll(ring, 1, axis=0), axis=1)]
+            if len(ring) < 3:
+                continue  # a collapsed ring is absent
+            (shells if signed_area(ring) > 0 else holes).append(ring)
+        polys = []
+        for shell in shells:
+            outer = Polygon(shell)
+            inner = [h for h in holes if outer.contains(Polygon(h).representative_point())]
+            polys.append(Polygon(shell, inner))
+        if len(polys) == 1:
+            return polys[0]
+        return MultiPolygon(polys) if polys else Polygon()
+
     def _repr_svg_(self) -> str:
         from .io.svg_out import filmstrip_svg
 

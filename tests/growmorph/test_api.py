@@ -1,5 +1,6 @@
 import numpy as np
 import pytest
+from shapely.geometry import Polygon
 
 import growmorph
 from growmorph import InvalidOptionError
@@ -47,3 +48,12 @@ def test_core_increment_is_callable_and_a_package():
 
     m = growmorph.core_increment(square(), square(1, 1), method="projection")
     assert m.method == "projection" and "projection" in growing.GROWING_METHODS
+
+
+def test_a_morph_says_where_its_rings_are_and_gives_shapely_back():
+    m = growmorph.morph(square(), square(1, 1), method="geodesic")
+    assert m.rings == ((0, m.n_vertices),)
+    g = m.geometry(0.25)
+    assert g.geom_type == "Polygon" and g.is_valid
+    assert g.area == pytest.approx(Polygon(m.at(0.25)).area)
+    assert m.geometry(0).equals(Polygon(square()))
