@@ -14,17 +14,22 @@ distance to C0 measured inside P: at growth radius ``r`` the frame is
   vertices keep their order along the front.
 - Every vertex of C0 between the intersection vertices must be where some
   path starts, or the collapsed part would not be the core exactly. Where no
-  C1 vertex has its foot there, a point of C1 is inserted where the feet pass
-  over the C0 vertex (found by bisection along C1: feet move monotonically
-  along C0 as one walks along C1). In a fan of a reflex C0 corner that point's
-  own shortest path starts at the corner; at a convex corner it lies where
-  the feet jump from one edge to the next, and its path runs straight from
-  the corner (along the bisector the two fronts meet on), timed to arrive
-  when the front does.
+  C1 vertex has its foot there: at a reflex corner of P a point of C1 is
+  inserted where the feet pass over it (found by bisection along C1: feet
+  move monotonically along C0 as one walks along C1); it lies in the
+  corner's fan, and its own shortest path starts at the corner. At a convex
+  corner the feet jump over it; its vertex slides along C0 to the foot of
+  its nearer neighbour on the front in a vanishing instant and then rides
+  that neighbour's path exactly (the corner of the front is cut by a chord
+  there, which stays inside P).
+- Vertices whose paths are one motion (the same line, direction and radius
+  along it) share their knots, so stacked vertices coincide to the last bit:
+  GEOS calls a zigzag of rounding size invalid.
 - C1 is densified first (no edge longer than ``spacing``) so that the chords
-  between neighbouring vertices on the front stay inside P; the caller checks
-  the merged morph with :func:`growmorph.validity` and halves the spacing
-  where that fails.
+  between neighbouring vertices on the front stay inside P. That is not
+  proved here; it is checked: ``auto`` certifies the merged morph with
+  :func:`growmorph.validity` and retries with a denser C1 where that fails,
+  and the tests check GEOS validity of the frames on random pairs.
 - Timing is the radius itself: knot ``q`` of a path carries its arc length
   from C0 (``GrowthPaths.radii``), and the part's time is ``r / r_max``, so
   the front moves at one speed everywhere, whatever ``timing`` says.
@@ -35,9 +40,10 @@ distance to C0 measured inside P: at growth radius ``r`` the frame is
 Shortest paths are exact up to rounding: Dijkstra (``scipy.sparse.csgraph``)
 over the visibility graph of P's reflex vertices, with a super-source joined
 to each node by its straight distance to the nearest visible point of C0.
-Visibility is decided in numpy with orientation tests against every edge of
-P, the interior wedges at the segment's ends and at boundary vertices it
-passes through, and a point-in-polygon test of its midpoint.
+Visibility is decided in numpy: the interior wedges at the segment's ends,
+orientation tests against the edges of P whose boxes meet the segment, and
+the wedges at boundary vertices it passes through. Only bent paths that
+could be shorter than the straight one are tested.
 """
 
 import numpy as np
