@@ -97,3 +97,33 @@ def test_the_default_morph_is_certified_and_says_so():
     assert m.meta["certified"] is True and m.meta["first_invalid_t"] is None
     assert set(m.meta["part_methods"].values()) == {"geodesic"}
     assert m.meta["schedule"] == "sequential"
+
+
+def touching_at(t_touch):
+    """A square whose top vertex dips onto the bottom edge at t_touch and rises again."""
+    ring = np.array([[0, 0], [2, 0], [2, 2], [1, 1], [0, 2]], float)
+    times = np.tile([0.0, t_touch, 1.0], (5, 1))
+    times[:, 1] = t_touch
+    pts = np.repeat(ring[:, None], 3, axis=1)
+    pts[3, 1] = [1.0, 0.0]  # on the edge (0, 0)-(2, 0) at t_touch only
+    return PathMorph(ring, ring, VertexPaths(times, pts), "linear")
+
+
+@pytest.mark.parametrize("t_touch", [0.005, 0.5, 0.995])
+def test_a_touch_at_a_sampled_frame_is_reported_at_that_frame(t_touch):
+    m = touching_at(t_touch)
+    v = validity(m)
+    assert v.certified is False
+    assert v.first_crossing_t is None  # it touches and goes back: no crossing
+    assert v.first_invalid_t == pytest.approx(t_touch, abs=1e-12)
+    assert "Self-intersection" in v.reason
+    ok = validity(growmorph.morph(square(), square(1, 1), method="geodesic"))
+    assert ok == (True, None, None, "")
+
+
+def test_a_crossing_reports_its_time_twice_and_no_frame_reason():
+    sq = square(0, 0, 1)
+    end = sq.copy()
+    end[2] = [-1.0, 0.5]
+    v = validity(straight(sq, end), frames=5)  # no sampled inner frame is invalid before 1/2
+    assert v == (False, pytest.approx(0.5), pytest.approx(0.5), "crossing")

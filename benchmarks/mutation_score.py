@@ -1,0 +1,103 @@
+"""Mutation score per module: how many deliberate mistakes do the tests catch?
+
+For each module named, the repository (without .git) is copied into a
+temporary folder, ``[tool.mutmut]`` there is narrowed to that module and the
+tests that exercise it, ``mutmut run`` makes and tests every mutant, and the
+table gives killed / survived / total. The working tree is never touched.
+
+Usage::
+
+    python benchmarks/mutation_score.py                 # every module below (long: hours)
+    python benchmarks/mutation_score.py certificate geodesic --children 2
+    python benchmarks/mutation_score.py certificate --show   # also list the survivors
+
+A run of ``certificate`` takes about ten minutes on two busy cores.
+"""
+
+import argparse
+import json
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+
+#: module name -> (file to mutate, tests that exercise it)
+MODULES = {
+    "certificate": ("growmorph/certificate.py", ["tests/growmorph/test_certificate.py",
+                                                  "tests/growmorph/study/test_study.py"]),
+    "geodesic": ("growmorph/core_increment/geodesic.py", ["tests/growmorph/test_geodesic.py"]),
+    "auto": ("growmorph/core_increment/auto.py", ["tests/growmorph/test_certificate.py",
+                                                  "tests/growmorph/test_core_increment.py"]),
+    "decompose": ("growmorph/core_increment/decompose.py",
+                  ["tests/growmorph/test_decompose.py", "tests/growmorph/test_core_increment.py"]),
+    "growing": ("growmorph/core_increment/growing.py", ["tests/growmorph/test_growing.py"]),
+    "merge": ("growmorph/core_increment/merge.py", ["tests/growmorph/test_merge.py",
+                                                    "tests/growmorph/test_core_increment.py"]),
+    "geometry": ("growmorph/geometry.py", ["tests/growmorph/test_geometry.py"]),
+    "metrics": ("growmorph/study/metrics.py", ["tests/growmorph/study"]),
+    "svg_in": ("growmorph/io/svg_in.py", ["tests/growmorph/io/test_svg_in.py"]),
+}
+
+
+def narrowed_config(text: str, module: str, tests) -> str:
+    """pyproject.toml with [tool.mutmut] set to one module and its tests."""
+    block = (
+        "[tool.mutmut]\n"
+        'source_paths = ["growmorph"]\n'
+        f'only_mutate = ["{module}"]\n'
+        f"pytest_add_cli_args_test_selection = {json.dumps(list(tests))}\n"
+        'pytest_add_cli_args = ["-p", "no:randomly", "-x", "-q"]\n'
+    )
+    text = re.sub(r"\[tool\.mutmut\][^\[]*", "", text)
+    return text.rstrip() + "\n\n" + block
+
+
+def score(name: str, children: int, show: bool) -> dict:
+    module, tests = MODULES[name]
+    with tempfile.TemporaryDirectory(prefix="growmorph-mutation-") as tmp:
+        work = Path(tmp) / "repo"
+        shutil.copytree(REPO, work, ignore=shutil.ignore_patterns(".git", "mutants", "out",
+                                                                  "__pycache__"))
+        cfg = work / "pyproject.toml"
+        cfg.write_text(narrowed_config(cfg.read_text(), module, tests))
+        t0 = time.perf_counter()
+        subprocess.run(["mutmut", "run", "--max-children", str(children)], cwd=work,
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False)
+        seconds = time.perf_counter() - t0
+        subprocess.run(["mutmut", "export-cicd-stats"], cwd=work, stdout=subprocess.DEVNULL,
+                       stderr=subprocess.DEVNULL, check=False)
+        stats_file = work / "mutants" / "mutmut-cicd-stats.json"
+        stats = json.loads(stats_file.read_text()) if stats_file.exists() else {}
+        if show:
+            res = subprocess.run(["mutmut", "results"], cwd=work, capture_output=True, text=True)
+            print(res.stdout)
+    stats["seconds"] = seconds
+    return stats
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("modules", nargs="*", default=list(MODULES), choices=list(MODULES))
+    ap.add_argument("--children", type=int, default=2, help="mutants tested at once")
+    ap.add_argument("--show", action="store_true", help="list the surviving mutants")
+    args = ap.parse_args(argv)
+    if shutil.which("mutmut") is None:
+        sys.exit("mutmut is not installed: pip install mutmut")
+    print(f"{'module':<12} {'mutants':>8} {'killed':>8} {'survived':>9} {'timeout':>8} "
+          f"{'score':>7} {'minutes':>8}")
+    for name in args.modules:
+        s = score(name, args.children, args.show)
+        total = s.get("total", 0)
+        killed = s.get("killed", 0) + s.get("timeout", 0)
+        pct = 100.0 * killed / total if total else float("nan")
+        print(f"{name:<12} {total:>8} {s.get('killed', 0):>8} {s.get('survived', 0):>9} "
+              f"{s.get('timeout', 0):>8} {pct:>6.1f}% {s['seconds'] / 60:>8.1f}", flush=True)
+
+
+if __name__ == "__main__":
+    main()
