@@ -105,16 +105,22 @@ def as_ring(shape, name: str = "shape") -> np.ndarray:
         )
     area = signed_area(pts)
     span = pts.max(axis=0) - pts.min(axis=0)
-    if abs(area) <= tol.area * float(span @ span):
-        raise InvalidShapeError(f"{name}: the polygon has zero area (all vertices on a line?)")
-    if area < 0:
-        pts = pts[::-1].copy()
+    size2 = float(span @ span)
+    centred = pts - pts.mean(axis=0)
+    flat = np.linalg.svd(centred, compute_uv=False)[-1] ** 2 <= tol.area * size2 * len(pts)
+    if flat:  # every vertex on one line
+        raise InvalidShapeError(f"{name}: the polygon has zero area (all vertices on a line)")
     poly = Polygon(pts)
+    # simplicity before area: a bow tie has zero signed area but is a crossing
     if not poly.is_valid:
         raise InvalidShapeError(
             f"{name}: the outline is not simple ({shapely.is_valid_reason(poly)}); "
             "remove the self-intersection or loop"
         )
+    if abs(area) <= tol.area * size2:
+        raise InvalidShapeError(f"{name}: the polygon has zero area")
+    if area < 0:
+        pts = pts[::-1].copy()
     return pts
 
 

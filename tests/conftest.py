@@ -1,7 +1,5 @@
 """Shared test helpers: shape factories (fresh arrays every call) and region checks."""
 
-import json
-import os
 from pathlib import Path
 
 import numpy as np
@@ -12,8 +10,6 @@ from shapely.geometry import Polygon
 from growmorph.examples import spiral_arm  # noqa: F401  (a shape factory for the tests)
 
 REPO = Path(__file__).resolve().parents[1]
-DEV_PAIRS = Path(os.environ.get("GROWMORPH_DEV_PAIRS",
-                                REPO.parent / "shared" / "corpus" / "dev_pairs.json"))
 
 
 def imports_qt(module: str) -> bool:
@@ -58,8 +54,17 @@ def circle(n=32, r=1.0, x=0.0, y=0.0):
     return np.column_stack([x + r * np.cos(a), y + r * np.sin(a)])
 
 
+@pytest.fixture(scope="session")
+def glyph_pair_list():
+    """40 real shape pairs made here: glyphs of matplotlib's bundled fonts, superimposed
+    at their centroids (partial overlaps), so the tests need no data from outside."""
+    from growmorph.study.datasets import glyph_pairs
+
+    return glyph_pairs(n=40, seed=2)
+
+
 @pytest.fixture
-def dev_pairs():
-    if not DEV_PAIRS.exists():
-        pytest.skip(f"dev corpus not found at {DEV_PAIRS} (set GROWMORPH_DEV_PAIRS)")
-    return json.loads(DEV_PAIRS.read_text())["pairs"]
+def dev_pairs(glyph_pair_list):
+    """Real glyph pairs, fresh copies every time (the tests' corpus)."""
+    return [{"name": p["name"], "source": np.array(p["source"], float).tolist(),
+             "target": np.array(p["target"], float).tolist()} for p in glyph_pair_list]

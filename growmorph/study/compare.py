@@ -11,13 +11,13 @@ import math
 import time
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 
 from .._progress import Progress
 from ..api import morph
 from ..errors import GrowmorphError, InvalidOptionError
+from ..io.atomic import write_text
 from ..morph import PathMorph
 from . import metrics as M
 
@@ -67,13 +67,13 @@ class Table:
             w.writerow({k: ("" if r.get(k) is None else r.get(k)) for k in self.columns})
         text = buf.getvalue()
         if path is not None:
-            Path(path).write_text(text, encoding="utf-8")
+            write_text(text, path)
         return text
 
     def to_json(self, path=None) -> str:
         text = json.dumps({"columns": list(self.columns), "rows": self.rows}, indent=1)
         if path is not None:
-            Path(path).write_text(text, encoding="utf-8")
+            write_text(text, path)
         return text
 
     def to_markdown(self, columns=None, digits: int = 3) -> str:

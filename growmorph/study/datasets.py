@@ -13,6 +13,7 @@ from shapely.geometry import Polygon
 
 from ..errors import GrowmorphError, InvalidShapeError, UnsupportedShapeError
 from ..geometry import as_ring
+from ..io.atomic import write_text
 
 __all__ = ["example_pairs", "glyph", "glyph_pairs", "load_pairs", "save_pairs"]
 
@@ -100,7 +101,8 @@ def load_pairs(path) -> list:
     try:
         data = json.loads(Path(path).read_text(encoding="utf-8"))
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as err:
-        raise GrowmorphError(f"cannot read pairs from {path}: {err}") from None
+        why = err.strerror if isinstance(err, OSError) and err.strerror else str(err)
+        raise GrowmorphError(f"cannot read pairs from {path}: {why}") from err
     pairs = data.get("pairs") if isinstance(data, dict) else data
     if not isinstance(pairs, list):
         raise GrowmorphError(f"{path}: expected {{'pairs': [...]}} or a list of pairs")
@@ -116,5 +118,5 @@ def save_pairs(pairs, path, about: str = "") -> Path:
     path = Path(path)
     rows = [{"name": p["name"], "source": np.asarray(p["source"]).tolist(),
              "target": np.asarray(p["target"]).tolist()} for p in pairs]
-    path.write_text(json.dumps({"about": about, "pairs": rows}), encoding="utf-8")
+    write_text(json.dumps({"about": about, "pairs": rows}), path)
     return path

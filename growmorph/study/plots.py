@@ -1,5 +1,6 @@
 """Figures for studies (matplotlib, no screen needed)."""
 
+import io
 from pathlib import Path
 
 import numpy as np
@@ -7,6 +8,7 @@ import numpy as np
 from ..api import morph
 from ..errors import GrowmorphError
 from ..geometry import _crossing_pairs
+from ..io.atomic import write_bytes
 from ..tolerance import scale_of
 from .compare import _label
 
@@ -73,7 +75,7 @@ def filmstrip_grid(source, target, methods, path, moments=(0.0, 0.25, 0.5, 0.75,
                         va="center", fontsize=8)
     if title:
         fig.suptitle(title, fontsize=9)
-    fig.savefig(path, bbox_inches="tight", dpi=100)
+    _save(fig, path)
     plt.close(fig)
     return Path(path)
 
@@ -97,7 +99,7 @@ def metric_bars(table, metric: str, path, title: str | None = None):
         ax.set_ylabel(metric)
     ax.tick_params(axis="x", rotation=30, labelsize=8)
     ax.set_title(title or metric, fontsize=9)
-    fig.savefig(path, bbox_inches="tight", dpi=100)
+    _save(fig, path)
     plt.close(fig)
     return Path(path)
 
@@ -120,6 +122,13 @@ def area_curves(source, target, methods, path, frames: int = 65):
     ax.set_xlabel("t")
     ax.set_ylabel("area / source area")
     ax.legend(fontsize=7)
-    fig.savefig(path, bbox_inches="tight", dpi=100)
+    _save(fig, path)
     plt.close(fig)
     return Path(path)
+
+
+def _save(fig, path):
+    """Write a figure as PNG through the one atomic writer (never half a file)."""
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", bbox_inches="tight", dpi=100)
+    write_bytes(buf.getvalue(), path)

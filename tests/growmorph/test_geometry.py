@@ -73,3 +73,10 @@ def test_crossing_frames_skips_endpoints():
     frames = np.stack([eight, eight, eight])
     np.testing.assert_array_equal(crossing_frames(frames), [0, 1, 0])
     np.testing.assert_array_equal(crossing_frames(frames, inner_only=False), [1, 1, 1])
+
+
+def test_a_bow_tie_is_reported_as_crossing_at_its_crossing_point():
+    with pytest.raises(InvalidShapeError, match=r"not simple \(Self-intersection\[1 1\]\)"):
+        as_ring([[0, 0], [2, 2], [2, 0], [0, 2]])
+    with pytest.raises(InvalidShapeError, match="all vertices on a line"):
+        as_ring([[0, 0], [1, 1], [3, 3]])

@@ -149,13 +149,17 @@ def _random_star(rng, n):
 @pytest.mark.parametrize("seed", range(12))
 def test_first_crossing_time_is_never_later_than_sampling_finds(seed):
     rng = np.random.default_rng(seed)
-    a = _random_star(rng, int(rng.integers(5, 14)))
-    b = _random_star(rng, int(rng.integers(5, 14))) + rng.uniform(-0.3, 0.3, 2)
     method = ["perimeter", "projection", "linear", "half-line"][seed % 4]
-    try:
-        m = growmorph.morph(a, b, method=method)
-    except growmorph.GrowmorphError:
-        pytest.skip("not a valid pair")
+    for _ in range(100):  # draw until the pair is valid and overlaps: never skip
+        a = _random_star(rng, int(rng.integers(5, 14)))
+        b = _random_star(rng, int(rng.integers(5, 14))) + rng.uniform(-0.3, 0.3, 2)
+        try:
+            m = growmorph.morph(a, b, method=method)
+            break
+        except growmorph.GrowmorphError:
+            continue
+    else:
+        raise AssertionError("no valid random pair in 100 draws")
     ts = np.linspace(0, 1, 801)
     c = growmorph.crossing_frames(m.frames(ts), inner_only=False)
     c[0] = c[-1] = 0
