@@ -36,7 +36,7 @@ from .geometry import box_pairs
 from .tolerance import scale_of, tol
 
 #: Time slabs of the broad phase (more: smaller boxes, more of them).
-_SLABS = 4
+_SLABS = 16
 
 __all__ = ["Validity", "first_crossing_time", "invalid_frames", "validity"]
 

@@ -204,8 +204,10 @@ def box_pairs(alo, ahi, blo, bhi):
     """Index pairs ``(i, j)`` of the boxes ``a[i]`` and ``b[j]`` that meet.
 
     Boxes are ``(n, 2)`` lower and upper corners; closed boxes, so touching
-    counts. A sweep in x: the b boxes sorted by their left side, each a box
-    takes those starting within its x range (less the longest b box).
+    counts. A sweep in x in two halves: the pairs whose b box starts inside
+    the a box's x range, and those whose a box starts inside the b box's
+    (strictly after it), which together are the pairs overlapping in x, each
+    once; then the y ranges are compared.
 
     Examples
     --------
@@ -213,21 +215,27 @@ def box_pairs(alo, ahi, blo, bhi):
     >>> [x.tolist() for x in box_pairs(lo, hi, np.array([[0.5, 0.5]]), np.array([[2.0, 2.0]]))]
     [[0], [0]]
     """
-    order = np.argsort(blo[:, 0], kind="stable")
-    bx = blo[order, 0]
-    # b boxes that start before an a box may still reach into it
-    reach = float((bhi[:, 0] - blo[:, 0]).max())
-    first = np.searchsorted(bx, alo[:, 0] - reach, side="left")
-    last = np.searchsorted(bx, ahi[:, 0], side="right")
-    counts = np.maximum(last - first, 0)
-    total = int(counts.sum())
-    if total == 0:
+    def starts_within(plo, phi, qlo):
+        # pairs (p, q): q's left side in [p's left, p's right]
+        order = np.argsort(qlo[:, 0], kind="stable")
+        qx = qlo[order, 0]
+        first = np.searchsorted(qx, plo[:, 0], side="left")
+        last = np.searchsorted(qx, phi[:, 0], side="right")
+        counts = np.maximum(last - first, 0)
+        total = int(counts.sum())
+        i = np.repeat(np.arange(len(plo)), counts)
+        j = order[np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts)
+                  + np.repeat(first, counts)]
+        return i, j
+
+    if not len(alo) or not len(blo):
         return np.empty(0, np.int64), np.empty(0, np.int64)
-    i = np.repeat(np.arange(len(alo)), counts)
-    j = order[np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts)
-              + np.repeat(first, counts)]
-    keep = ((blo[j, 0] <= ahi[i, 0]) & (alo[i, 0] <= bhi[j, 0])
-            & (blo[j, 1] <= ahi[i, 1]) & (alo[i, 1] <= bhi[j, 1]))
+    i1, j1 = starts_within(alo, ahi, blo)
+    j2, i2 = starts_within(blo, bhi, alo)
+    strict = alo[i2, 0] > blo[j2, 0]  # ties are in the first half already
+    i = np.concatenate([i1, i2[strict]])
+    j = np.concatenate([j1, j2[strict]])
+    keep = (blo[j, 1] <= ahi[i, 1]) & (alo[i, 1] <= bhi[j, 1])
     return i[keep], j[keep]
 
 

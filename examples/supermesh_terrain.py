@@ -1,0 +1,73 @@
+"""Morph one terrain into another by topology merging (thesis chapter 4).
+
+The two terrain grids that ship with matplotlib (``jacksboro_fault_dem`` and
+``topobathy``) are triangulated over a disc, merged into one supermesh and
+morphed; the result is written as a glTF file with a morph target (open it in
+Blender: one shape key), a PNG filmstrip and a GIF, with face colours by
+height carried over by the face maps.
+
+Run ``python examples/supermesh_terrain.py [OUT_DIR] [CELLS]``; it writes
+``OUT_DIR/terrain_morph.glb``, ``.png`` and ``.gif`` (default ``out/``, 40
+cells across) and prints the sizes.
+"""
+
+import sys
+import time
+from pathlib import Path
+
+import matplotlib
+import matplotlib.cbook as cbook
+import numpy as np
+
+from mesh3d.io import render_filmstrip, save_gif, save_gltf
+from mesh3d.mesh_morph import morph
+
+
+def terrain_disc(name, n, z_scale=0.3):
+    """A matplotlib sample terrain as a disc mesh: the grid cells inside the unit circle."""
+    data = cbook.get_sample_data(name)
+    z = np.asarray(data["elevation" if "elevation" in data.files else "topo"], np.float64)
+    side = min(z.shape)
+    r0, c0 = (z.shape[0] - side) // 2, (z.shape[1] - side) // 2
+    idx = np.round(np.linspace(0, side - 1, n + 1)).astype(int)
+    zz = z[r0 + idx][:, c0 + idx]
+    zz = (zz - zz.min()) / max(np.ptp(zz), 1e-12) * z_scale
+    xs = np.linspace(-1, 1, n + 1)
+    X, Y = np.meshgrid(xs, xs)
+    V = np.column_stack([X.ravel(), Y.ravel(), zz.ravel()])
+    inside = np.hypot(X, Y) <= 1.0
+    F = []
+    for j in range(n):
+        for i in range(n):
+            if inside[j, i] and inside[j, i + 1] and inside[j + 1, i] and inside[j + 1, i + 1]:
+                a = j * (n + 1) + i
+                b, c, d = a + 1, a + n + 2, a + n + 1
+                F += [(a, b, c), (a, c, d)] if (i + j) % 2 else [(a, b, d), (b, c, d)]
+    used, F = np.unique(np.array(F, np.int64), return_inverse=True)
+    return V[used], F.reshape(-1, 3)
+
+
+def main(out_dir="out", cells=40):
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    A = terrain_disc("jacksboro_fault_dem.npz", cells)
+    B = terrain_disc("topobathy.npz", cells - 3)
+    cmap = matplotlib.colormaps["terrain"]
+
+    def colours(V):  # per-vertex RGBA by height
+        return cmap(V[:, 2] / 0.3)
+
+    t0 = time.perf_counter()
+    m = morph(A, B, corner_attributes={"color": (colours(A[0]), colours(B[0]))})
+    took = time.perf_counter() - t0
+    print(f"source {len(A[1])} faces, target {len(B[1])} faces -> supermesh "
+          f"{len(m.faces)} faces, {m.n_vertices} vertices, {m.meta['n_crossings']} crossings "
+          f"in {took:.2f} s")
+    for path in (save_gltf(m, out / "terrain_morph.glb"),
+                 render_filmstrip(m, out / "terrain_morph.png", n=5),
+                 save_gif(m, out / "terrain_morph.gif", n=15)):
+        print(path)
+
+
+if __name__ == "__main__":
+    main(*(sys.argv[1:2] or ["out"]), *([int(sys.argv[2])] if len(sys.argv) > 2 else []))
