@@ -36,7 +36,7 @@ from .geometry import box_pairs
 from .tolerance import scale_of, tol
 
 #: Time slabs of the broad phase (more: smaller boxes, more of them).
-_SLABS = 16
+_SLABS = 4
 
 __all__ = ["Validity", "first_crossing_time", "invalid_frames", "validity"]
 
@@ -69,14 +69,22 @@ def _cross(ax, ay, bx, by):
 
 
 def _positions(vp, rows, ts):
-    """Positions of vertices ``rows`` at times ``ts`` (pairwise), linear paths."""
+    """Positions of vertices ``rows`` at times ``ts`` (pairwise), linear paths.
+
+    The segment of each query comes from one binary search in all inner
+    knots at once, each row's shifted by twice its index (times are in
+    [0, 1]), so that rows never mix.
+    """
     m, k = vp.times.shape
     times = vp.times
-    # number of inner knots at or before t, per query (paths are short)
-    inner = times[rows, 1:-1] if k > 2 else np.zeros((len(rows), 0))
-    cnt = vp.counts[rows]
-    qq = np.arange(inner.shape[1])[None, :]
-    seg = ((inner <= ts[:, None]) & (qq < (cnt - 2)[:, None])).sum(axis=1)
+    if k > 2:
+        q = np.arange(k - 2)[None, :]
+        inner = np.where(q < (vp.counts - 2)[:, None], times[:, 1:-1], 1.5)  # pads: past t
+        flat = (inner + 2.0 * np.arange(m)[:, None]).ravel()  # sorted: rows in order
+        seg = np.searchsorted(flat, ts + 2.0 * rows, side="right") - rows * (k - 2)
+        seg = np.clip(seg, 0, np.maximum(vp.counts[rows] - 2, 0))
+    else:
+        seg = np.zeros(len(rows), np.int64)
     t0 = times[rows, seg]
     t1 = times[rows, seg + 1]
     p0 = vp.points[rows, seg]
