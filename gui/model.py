@@ -38,7 +38,7 @@ VERSION = 2  # 2: a per-part method is stored with its part's outline; 1 (by id)
 ROLES = ("source", "target")
 OPTION_CHOICES = {
     "method": opt.methods(),
-    "schedule": opt.SCHEDULES,
+    "schedule": (None, *opt.SCHEDULES),  # None: the method's own (sequential for auto)
     "timing": opt.TIMINGS,
     "interpolation": opt.INTERPOLATIONS,
     "projection_steps": opt.PROJECTION_STEPS,
@@ -194,7 +194,7 @@ class _State:
     outlines: dict = field(default_factory=dict)  # role -> (N, 2) ring as drawn or imported
     placements: dict = field(default_factory=dict)  # role -> Placement
     options: dict = field(default_factory=lambda: {
-        "method": opt.default_method(), "schedule": "simultaneous", "timing": "steps",
+        "method": opt.default_method(), "schedule": None, "timing": "steps",
         "interpolation": "linear", "projection_steps": 1, "resample": None})
     choices: tuple = ()  # PartChoice, in the order they were set
     time: float = 0.0

@@ -48,7 +48,7 @@ def test_undo_redo_and_drag_merging():
     m.set_option("schedule", "sequential")
     assert not m.can_redo  # a new edit clears the redo stack
     m.undo()
-    assert m.options["schedule"] == "simultaneous"
+    assert m.options["schedule"] is None  # the default: the method's own
 
 
 def test_observers_and_time_is_not_an_edit():
