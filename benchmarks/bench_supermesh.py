@@ -21,36 +21,7 @@ import time
 import numpy as np
 
 from mesh3d.overlay import supermesh
-
-
-def terrain_disc(name, n, z_scale=0.3):
-    """A disc mesh of a matplotlib sample terrain: the grid cells inside the unit circle.
-
-    ``n`` cells across; each cell is split by a diagonal, alternating.
-    """
-    import matplotlib.cbook as cbook
-
-    data = cbook.get_sample_data(name)
-    z = np.asarray(data["elevation" if "elevation" in data.files else "topo"], np.float64)
-    side = min(z.shape)
-    r0, c0 = (z.shape[0] - side) // 2, (z.shape[1] - side) // 2
-    idx = np.round(np.linspace(0, side - 1, n + 1)).astype(int)
-    zz = z[r0 + idx][:, c0 + idx]
-    zz = (zz - zz.min()) / max(np.ptp(zz), 1e-12) * z_scale
-    xs = np.linspace(-1, 1, n + 1)
-    X, Y = np.meshgrid(xs, xs)
-    V = np.column_stack([X.ravel(), Y.ravel(), zz.ravel()])
-    inside = np.hypot(X, Y) <= 1.0
-    F = []
-    for j in range(n):
-        for i in range(n):
-            if inside[j, i] and inside[j, i + 1] and inside[j + 1, i] and inside[j + 1, i + 1]:
-                a = j * (n + 1) + i
-                b, c, d = a + 1, a + n + 2, a + n + 1
-                F += [(a, b, c), (a, c, d)] if (i + j) % 2 else [(a, b, d), (b, c, d)]
-    F = np.array(F, np.int64)
-    used, F = np.unique(F, return_inverse=True)
-    return V[used], F.reshape(-1, 3)
+from mesh3d.samples import terrain_disc
 
 
 def cap(subdivisions, z):

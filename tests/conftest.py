@@ -68,3 +68,32 @@ def dev_pairs(glyph_pair_list):
     """Real glyph pairs, fresh copies every time (the tests' corpus)."""
     return [{"name": p["name"], "source": np.array(p["source"], float).tolist(),
              "target": np.array(p["target"], float).tolist()} for p in glyph_pair_list]
+
+
+def _default_heights(p, seed, height):
+    return height * np.sin(3 * p[:, 0] + seed) * np.cos(2 * p[:, 1])
+
+
+def delaunay_disc(seed, n_boundary=12, n_inner=40, height=0.5, jitter=0.2,
+                  heights=_default_heights):
+    """A random Delaunay disc mesh: boundary points on a circle (radii jittered by
+    ``jitter``), inner points inside, lifted to ``heights(p, seed, height)``.
+
+    Returns ``(V (N, 3), F (F, 3))`` with counter-clockwise faces, fresh every call.
+    """
+    from scipy.spatial import Delaunay
+
+    rng = np.random.default_rng(seed)
+    a = np.sort(rng.uniform(0, 2 * np.pi, n_boundary))
+    b = np.column_stack([np.cos(a), np.sin(a)])
+    if jitter:
+        b = b * rng.uniform(1 - jitter, 1 + jitter, (n_boundary, 1))
+    r = np.sqrt(rng.uniform(0, 0.6, n_inner))
+    t = rng.uniform(0, 2 * np.pi, n_inner)
+    p = np.vstack([b, np.column_stack([r * np.cos(t), r * np.sin(t)])])
+    F = Delaunay(p).simplices
+    q = p[F]
+    ccw = ((q[:, 1, 0] - q[:, 0, 0]) * (q[:, 2, 1] - q[:, 0, 1])
+           - (q[:, 1, 1] - q[:, 0, 1]) * (q[:, 2, 0] - q[:, 0, 0]))
+    F = np.where((ccw < 0)[:, None], F[:, ::-1], F)
+    return np.column_stack([p, heights(p, seed, height)]), F

@@ -5,27 +5,18 @@ import pygltflib
 import pytest
 import trimesh
 from PIL import Image
-from scipy.spatial import Delaunay
 
 from growmorph.errors import InvalidOptionError
 from mesh3d.errors import InvalidMeshError
 from mesh3d.io import load_mesh, render_filmstrip, save_frame, save_gif, save_gltf
 from mesh3d.mesh_morph import morph
 
+from ..conftest import delaunay_disc as shared_disc
+
 
 def delaunay_disc(seed, n_boundary=10, n_inner=25, height=0.5):
-    rng = np.random.default_rng(seed)
-    a = np.sort(rng.uniform(0, 2 * np.pi, n_boundary))
-    b = np.column_stack([np.cos(a), np.sin(a)])
-    r = np.sqrt(rng.uniform(0, 0.6, n_inner))
-    t = rng.uniform(0, 2 * np.pi, n_inner)
-    p = np.vstack([b, np.column_stack([r * np.cos(t), r * np.sin(t)])])
-    F = Delaunay(p).simplices
-    q = p[F]
-    ccw = (q[:, 1, 0] - q[:, 0, 0]) * (q[:, 2, 1] - q[:, 0, 1]) - \
-          (q[:, 1, 1] - q[:, 0, 1]) * (q[:, 2, 0] - q[:, 0, 0])
-    F = np.where((ccw < 0)[:, None], F[:, ::-1], F)
-    return np.column_stack([p, height * np.cos(2 * p[:, 0] + seed)]), F
+    return shared_disc(seed, n_boundary, n_inner, height, jitter=0,
+                       heights=lambda p, s, h: h * np.cos(2 * p[:, 0] + s))
 
 
 @pytest.fixture

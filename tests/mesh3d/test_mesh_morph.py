@@ -3,27 +3,12 @@
 import numpy as np
 import pytest
 import trimesh
-from scipy.spatial import Delaunay
 
 from growmorph.errors import InvalidOptionError
 from growmorph.morph import PathMorph
 from mesh3d.mesh_morph import MeshMorph, morph
 
-
-def delaunay_disc(seed, n_boundary=12, n_inner=40, height=0.5):
-    rng = np.random.default_rng(seed)
-    a = np.sort(rng.uniform(0, 2 * np.pi, n_boundary))
-    b = np.column_stack([np.cos(a), np.sin(a)]) * rng.uniform(0.8, 1.2, (n_boundary, 1))
-    r = np.sqrt(rng.uniform(0, 0.6, n_inner))
-    t = rng.uniform(0, 2 * np.pi, n_inner)
-    p = np.vstack([b, np.column_stack([r * np.cos(t), r * np.sin(t)])])
-    F = Delaunay(p).simplices
-    q = p[F]
-    ccw = (q[:, 1, 0] - q[:, 0, 0]) * (q[:, 2, 1] - q[:, 0, 1]) - \
-          (q[:, 1, 1] - q[:, 0, 1]) * (q[:, 2, 0] - q[:, 0, 0])
-    F = np.where((ccw < 0)[:, None], F[:, ::-1], F)
-    z = height * np.sin(3 * p[:, 0] + seed) * np.cos(2 * p[:, 1])
-    return np.column_stack([p, z]), F
+from ..conftest import delaunay_disc
 
 
 def pair():

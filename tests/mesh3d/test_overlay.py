@@ -12,6 +12,8 @@ from mesh3d.mesh import boundary_loop, check_disc, euler_characteristic, unique_
 from mesh3d.overlay import overlay_triangulations, supermesh
 from mesh3d.predicates import orient2d
 
+from ..conftest import delaunay_disc
+
 
 def square_grid(n, diagonal="/"):
     """The unit square in n x n cells (n a power of two: exact coordinates)."""
@@ -24,22 +26,6 @@ def square_grid(n, diagonal="/"):
             b, c, d = a + 1, a + n + 2, a + n + 1
             F += [(a, b, c), (a, c, d)] if diagonal == "/" else [(a, b, d), (b, c, d)]
     return uv, np.array(F, np.int64)
-
-
-def delaunay_disc(seed, n_boundary=12, n_inner=40, height=0.5):
-    rng = np.random.default_rng(seed)
-    a = np.sort(rng.uniform(0, 2 * np.pi, n_boundary))
-    b = np.column_stack([np.cos(a), np.sin(a)]) * rng.uniform(0.8, 1.2, (n_boundary, 1))
-    r = np.sqrt(rng.uniform(0, 0.6, n_inner))
-    t = rng.uniform(0, 2 * np.pi, n_inner)
-    p = np.vstack([b, np.column_stack([r * np.cos(t), r * np.sin(t)])])
-    F = Delaunay(p).simplices
-    q = p[F]
-    ccw = (q[:, 1, 0] - q[:, 0, 0]) * (q[:, 2, 1] - q[:, 0, 1]) - \
-          (q[:, 1, 1] - q[:, 0, 1]) * (q[:, 2, 0] - q[:, 0, 0])
-    F = np.where((ccw < 0)[:, None], F[:, ::-1], F)
-    z = height * np.sin(3 * p[:, 0] + seed) * np.cos(2 * p[:, 1])
-    return np.column_stack([p, z]), F
 
 
 def areas2(uv, F):

@@ -5,7 +5,6 @@ import pytest
 import trimesh
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from scipy.spatial import Delaunay
 
 from growmorph.errors import InvalidOptionError
 from mesh3d.errors import InvalidMeshError, ParametrizationError
@@ -13,22 +12,13 @@ from mesh3d.mesh import check_disc
 from mesh3d.parametrization import align_boundaries, boundary_fractions, flipped_faces, parametrize
 from mesh3d.predicates import orient2d
 
+from ..conftest import delaunay_disc as shared_disc
+
 
 def delaunay_disc(seed, n_boundary=12, n_inner=40, height=0.5):
-    """A random Delaunay disc in the plane, lifted to a random height field."""
-    rng = np.random.default_rng(seed)
-    a = np.sort(rng.uniform(0, 2 * np.pi, n_boundary))
-    b = np.column_stack([np.cos(a), np.sin(a)]) * rng.uniform(0.8, 1.2, (n_boundary, 1))
-    r = np.sqrt(rng.uniform(0, 0.6, n_inner))
-    t = rng.uniform(0, 2 * np.pi, n_inner)
-    p = np.vstack([b, np.column_stack([r * np.cos(t), r * np.sin(t)])])
-    F = Delaunay(p).simplices
-    q = p[F]
-    ccw = (q[:, 1, 0] - q[:, 0, 0]) * (q[:, 2, 1] - q[:, 0, 1]) - \
-          (q[:, 1, 1] - q[:, 0, 1]) * (q[:, 2, 0] - q[:, 0, 0])
-    F = np.where((ccw < 0)[:, None], F[:, ::-1], F)
-    z = height * np.sin(3 * p[:, 0]) * np.cos(2 * p[:, 1])
-    return np.column_stack([p, z]), F
+    """A random Delaunay disc in the plane, lifted to a height field without the seed's phase."""
+    return shared_disc(seed, n_boundary, n_inner, height,
+                       heights=lambda p, s, h: h * np.sin(3 * p[:, 0]) * np.cos(2 * p[:, 1]))
 
 
 def cap(subdivisions=3, z=0.3):
