@@ -11,7 +11,7 @@ Run ``python examples/supermesh_terrain.py [OUT_DIR] [CELLS]``; it writes
 cells across) and prints the sizes.
 """
 
-import sys
+import argparse
 import time
 from pathlib import Path
 
@@ -45,4 +45,8 @@ def main(out_dir="out", cells=40):
 
 
 if __name__ == "__main__":
-    main(*(sys.argv[1:2] or ["out"]), *([int(sys.argv[2])] if len(sys.argv) > 2 else []))
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("out_dir", nargs="?", default="out", help="folder for the outputs")
+    ap.add_argument("cells", nargs="?", type=int, default=40, help="grid cells across")
+    args = ap.parse_args()
+    main(args.out_dir, args.cells)
