@@ -5,6 +5,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import shapely
+from hypothesis import strategies as st
 from shapely.geometry import Polygon
 
 from growmorph.examples import spiral_arm  # noqa: F401  (a shape factory for the tests)
@@ -97,3 +98,23 @@ def delaunay_disc(seed, n_boundary=12, n_inner=40, height=0.5, jitter=0.2,
            - (q[:, 1, 1] - q[:, 0, 1]) * (q[:, 2, 0] - q[:, 0, 0]))
     F = np.where((ccw < 0)[:, None], F[:, ::-1], F)
     return np.column_stack([p, heights(p, seed, height)]), F
+
+
+@st.composite
+def overlapping_polygons(draw, wobble=False):
+    """Hypothesis: two polygons that may overlap, star-shaped (jittered angles and radii)
+    or, with ``wobble``, also circles with jittered vertices that need not be star-shaped.
+    The caller keeps the valid, overlapping ones (``assume``)."""
+    def one(prefix):
+        n = draw(st.integers(3, 16 if wobble else 14), label=f"{prefix}n")
+        radii = draw(st.lists(st.floats(0.3, 1.5), min_size=n, max_size=n), label=f"{prefix}r")
+        jitter = draw(st.lists(st.floats(0.0, 0.8), min_size=n, max_size=n))
+        a = (np.arange(n) + np.array(jitter)) * 2 * np.pi / n
+        ring = np.column_stack([np.cos(a), np.sin(a)]) * np.array(radii)[:, None]
+        if wobble and draw(st.booleans(), label=f"{prefix}wobble"):
+            wob = draw(st.lists(st.floats(-0.6, 0.6), min_size=2 * n, max_size=2 * n))
+            ring = ring + np.array(wob).reshape(n, 2)
+        return ring
+    a = one("a")
+    b = one("b") + [draw(st.floats(-1.2, 1.2)), draw(st.floats(-1.2, 1.2))]
+    return a, b

@@ -333,3 +333,80 @@ def test_the_option_checks_shared_by_the_command_line_the_editor_and_the_writers
     assert opt.default_method() in opt.methods()
     assert set(opt.growth_methods()) <= set(opt.methods()) and "auto" in opt.growth_methods()
     assert "linear" not in opt.growth_methods() and "projection-2" in opt.part_methods()
+
+
+DATA = Path(__file__).resolve().parents[1] / "data"
+
+
+def test_linear_morphs_shapes_with_holes_end_to_end(tmp_path):
+    from PIL import Image
+
+    res = run("morph", DATA / "glyph-o.svg", DATA / "glyph-b.svg", "--method", "linear",
+              "-o", tmp_path / "m.svg", "--gif", tmp_path / "m.gif", "--png", tmp_path / "m.png",
+              "--json", tmp_path / "m.json", "--frames", "6", "--size", "80")
+    assert res.returncode == 0, res.stderr
+    # no certificate for several rings: sampled frames instead, and a warning if one is bad
+    from growmorph.baselines.rings import first_invalid_time
+    from growmorph.io.morph_json import load
+
+    t = first_invalid_time(load(tmp_path / "m.json"))
+    if t is None:
+        assert res.stderr == ""
+    else:
+        assert res.stderr == (f"growmorph: warning: the rings cross or touch first at t = {t:.2f} "
+                              "(201 frames sampled; morphs of several rings are not certified "
+                              "yet); move the shapes or try --align centre\n")
+    svg = (tmp_path / "m.svg").read_text()
+    assert svg.count("<path") == 1 and 'fill-rule="evenodd"' in svg
+    data = json.loads((tmp_path / "m.json").read_text())
+    assert len(data["rings"]) == 3  # the o's ring and hole, the B's second hole is born
+    assert Image.open(tmp_path / "m.gif").n_frames == 6
+    assert (tmp_path / "m.png").stat().st_size > 0
+
+
+@pytest.mark.parametrize("method, who", [(None, "core-increment"), ("projection", "core-increment"),
+                                         ("sederberg", "the sederberg baseline")])
+def test_other_methods_refuse_holes_in_one_line_with_the_way_out(tmp_path, method, who):
+    extra = [] if method is None else ["--method", method]
+    res = run("morph", DATA / "glyph-o.svg", DATA / "glyph-b.svg", "-o", tmp_path / "m.svg",
+              *extra)
+    assert res.returncode == 1 and len(res.stderr.strip().splitlines()) == 1
+    assert res.stderr == (f"growmorph: error: {DATA / 'glyph-o.svg'} draws 1 piece with 1 hole; "
+                          f"{who} takes simple shapes only for now (one outline, no holes): "
+                          "--method linear morphs shapes with holes and several pieces\n")
+    assert not (tmp_path / "m.svg").exists()
+
+
+def test_hash_index_and_subpath_select_simple_outlines(tmp_path):
+    styled = DATA / "styled.svg"
+    # #1 is the solid square (inspect's numbering); the ring, #0, has a hole
+    res = run("morph", f"{styled}#1", f"{styled}#solid", "--json", tmp_path / "a.json",
+              "--align", "centre")
+    assert res.returncode == 0, res.stderr
+    res = run("morph", f"{styled}#0", f"{styled}#1", "--json", tmp_path / "b.json")
+    assert res.returncode == 1 and "draws 1 piece with 1 hole" in res.stderr
+    # --source-subpath keeps working: one subpath's outline, so core-increment takes it
+    res = run("morph", f"{styled}#ring", f"{styled}#solid", "--source-subpath", "0",
+              "--json", tmp_path / "c.json", "--align", "centre")
+    assert res.returncode == 0, res.stderr
+    # without a selector the drawn shapes are united: two pieces, one with a hole
+    res = run("morph", styled, DATA / "glyph-8.svg", "--method", "linear", "--align", "bbox",
+              "--json", tmp_path / "d.json")
+    assert res.returncode == 0, res.stderr
+    assert len(json.loads((tmp_path / "d.json").read_text())["rings"]) >= 4
+
+
+def test_inspect_labels_rings_and_says_what_is_drawn():
+    res = run("inspect", DATA / "styled.svg")
+    assert res.returncode == 0, res.stderr
+    lines = res.stdout.splitlines()
+    assert "ring" in lines[1] and "fill (evenodd): 1 piece with 1 hole" in lines[1]
+    assert "ring 0: exterior" in lines[2] and "ring 1: hole" in lines[3]
+    rows = {line.split()[1]: line for line in lines[4:] if line[:3].strip().isdigit()}
+    assert rows["hidden"].endswith("no (display: none)")
+    assert rows["ghost"].endswith("no (visibility: hidden)")
+    assert rows["faint"].endswith("no (opacity: 0)")
+    assert rows["outline"].endswith("no (no fill and no stroke)")
+    assert "#index" in lines[-1]
+    res = run("inspect", DATA / "feather-aperture.svg")
+    assert "stroke (width 2): 1 piece with 1 hole" in res.stdout

@@ -19,7 +19,7 @@ from growmorph import (
 )
 from growmorph.core_increment.auto import AUTO_CANDIDATES
 
-from ..conftest import circle, region_error, spiral_arm, square, star
+from ..conftest import circle, overlapping_polygons, region_error, spiral_arm, square, star
 
 METHODS = ["perimeter", "half-line", "projection", "geodesic", "auto"]
 OPTIONS = [dict(method=m, schedule=s) for m, s in
@@ -195,21 +195,8 @@ def test_dev_corpus_auto_sample(dev_pairs):
         assert_contract(m, p["source"], p["target"])
 
 
-@st.composite
-def overlapping_stars(draw):
-    def one(prefix):
-        n = draw(st.integers(3, 14), label=f"{prefix}n")
-        radii = draw(st.lists(st.floats(0.3, 1.5), min_size=n, max_size=n), label=f"{prefix}r")
-        jitter = draw(st.lists(st.floats(0.0, 0.8), min_size=n, max_size=n))
-        a = (np.arange(n) + np.array(jitter)) * 2 * np.pi / n
-        return np.column_stack([np.cos(a), np.sin(a)]) * np.array(radii)[:, None]
-    a = one("a")
-    b = one("b") + [draw(st.floats(-1.2, 1.2)), draw(st.floats(-1.2, 1.2))]
-    return a, b
-
-
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(overlapping_stars(), st.sampled_from(["perimeter", "half-line", "projection"]),
+@given(overlapping_polygons(), st.sampled_from(["perimeter", "half-line", "projection"]),
        st.sampled_from(["simultaneous", "sequential"]))
 def test_property_random_overlapping_polygons(pair, method, schedule):
     a, b = pair

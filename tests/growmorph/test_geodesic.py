@@ -3,14 +3,13 @@
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, assume, given, settings
-from hypothesis import strategies as st
 from shapely.geometry import Point, Polygon
 
 import growmorph
 from growmorph import invalid_frames
 from growmorph.core_increment.geodesic import geodesic
 
-from ..conftest import region_error, square
+from ..conftest import overlapping_polygons, region_error, square
 
 
 def front(g, r):
@@ -121,26 +120,8 @@ def test_growing_from_nothing_keeps_every_c0_vertex():
     assert Polygon(np.vstack([c1[:1], start, c1[-1:], c0[-2:0:-1]])).area == pytest.approx(0)
 
 
-@st.composite
-def polygon_pairs(draw):
-    """Two overlapping polygons: star-shaped ones, or circles with jittered vertices."""
-    def one(prefix):
-        n = draw(st.integers(3, 16), label=f"{prefix}n")
-        radii = draw(st.lists(st.floats(0.3, 1.5), min_size=n, max_size=n), label=f"{prefix}r")
-        jitter = draw(st.lists(st.floats(0.0, 0.8), min_size=n, max_size=n))
-        a = (np.arange(n) + np.array(jitter)) * 2 * np.pi / n
-        ring = np.column_stack([np.cos(a), np.sin(a)]) * np.array(radii)[:, None]
-        if draw(st.booleans(), label=f"{prefix}wobble"):  # not star-shaped any more
-            wob = draw(st.lists(st.floats(-0.6, 0.6), min_size=2 * n, max_size=2 * n))
-            ring = ring + np.array(wob).reshape(n, 2)
-        return ring
-    a = one("a")
-    b = one("b") + [draw(st.floats(-1.2, 1.2)), draw(st.floats(-1.2, 1.2))]
-    return a, b
-
-
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(polygon_pairs())
+@given(overlapping_polygons(wobble=True))
 def test_property_geodesic_frames_are_valid(pair):
     a, b = pair
     pa, pb = Polygon(a), Polygon(b)

@@ -65,3 +65,36 @@ def test_browser_plays_the_animation_like_our_raster(tmp_path):
         union = (mine | masks[k]).sum()
         iou = (mine & masks[k]).sum() / union
         assert iou > 0.97, (k, iou)
+
+
+def test_browser_shows_the_holes_of_an_animation(tmp_path):
+    from growmorph.io.svg_out import fit_morph
+
+    from ..baselines.holes import glyph
+
+    m = growmorph.morph(glyph("o", size=10), glyph("B", size=10, x=0.5), method="linear")
+    assert len(m.rings) == 3
+    frames = 11
+    svg_text = animated_svg(m, frames=frames, duration=2.0, size=SIZE, stroke=None,
+                            background="white")
+    moments = (2, 9)
+    shots = {k: mask(screenshot(svg_text, 2.0 * k / (frames - 1), tmp_path)) for k in moments}
+    ours = render_frames(m, np.linspace(0, 1, frames)[list(moments)], size=SIZE, stroke=None,
+                         progress=False)
+    fit = fit_morph(m, SIZE)
+    for k, img in zip(moments, ours):
+        mine = mask(np.asarray(img))
+        iou = (mine & shots[k]).sum() / (mine | shots[k]).sum()
+        assert iou > 0.97, (k, iou)
+        g = m.geometry(k / (frames - 1))
+        assert len(g.interiors) >= 1
+        for hole in g.interiors:  # the browser leaves every hole open
+            from shapely.geometry import Polygon
+
+            inner = Polygon(hole).buffer(-0.05)
+            if inner.is_empty:  # a hole just born: thinner than the margin
+                continue
+            p = inner.representative_point()
+            x, y = fit(np.array([p.x, p.y])).astype(int)
+            assert not shots[k][y, x] and not mine[y, x], (k, x, y)
+        assert shots[k].sum() > 0.05 * SIZE * SIZE

@@ -3,6 +3,7 @@ import json
 import numpy as np
 import pytest
 from PIL import Image
+from shapely.geometry import Polygon
 
 import growmorph
 from growmorph import GrowmorphError, InvalidOptionError
@@ -108,3 +109,51 @@ def test_json_errors_name_the_file(tmp_path):
     assert isinstance(err.value.__cause__, GrowmorphError)
     with pytest.raises(GrowmorphError, match=r"cannot read .*nothere\.json: No such file"):
         morph_json.load(tmp_path / "nothere.json")
+
+
+def holey_morph():
+    from ..baselines.holes import glyph
+
+    return growmorph.morph(glyph("o"), glyph("o", x=1.0), method="linear")
+
+
+def test_gif_and_png_leave_holes_open(tmp_path):
+    m = holey_morph()
+    from growmorph.io.svg_out import fit_morph
+
+    fit = fit_morph(m, 100)
+    for k, img in enumerate(render_frames(m, 3, size=100, stroke=None, fill="#ff0000",
+                                          background="#ffffff", progress=False)):
+        t = k / 2
+        g = m.geometry(t)
+        hole = g.interiors[0]
+        inside = Polygon(hole).representative_point()
+        x, y = fit(np.array([inside.x, inside.y]))
+        assert img.getpixel((int(x), int(y))) == (255, 255, 255), t  # the hole
+        solid = g.buffer(-0.05 * g.length / 10).representative_point()  # in the material
+        x, y = fit(np.array([solid.x, solid.y]))
+        assert img.getpixel((int(x), int(y)))[1] < 60, t
+    path = filmstrip_png(m, tmp_path / "f.png", n=3)
+    assert Image.open(path).size[0] > 2 * Image.open(path).size[1]
+
+
+def test_json_round_trip_keeps_the_rings(tmp_path):
+    from ..baselines.holes import glyph
+
+    m = growmorph.morph(glyph("%"), glyph("B"), method="linear")
+    back = morph_json.load(morph_json.save(m, tmp_path / "m.json"))
+    assert back.rings == m.rings and len(m.rings) > 1
+    np.testing.assert_array_equal(back.frames(11), m.frames(11))
+    assert back.meta["source_rings"] == m.meta["source_rings"]
+    assert back.meta["target_rings"] == m.meta["target_rings"]
+    assert back.meta.get("certified") is None  # several rings: no certificate claimed
+    assert back.geometry(1.0).symmetric_difference(glyph("B")).area < 1e-9
+    data = json.loads((tmp_path / "m.json").read_text())
+    assert data["rings"] == [list(r) for r in m.rings]
+    # a file without "rings" (written before) is one ring
+    one = morph_json.to_dict(a_morph())
+    del one["rings"]
+    assert morph_json.from_dict(one).rings == ((0, len(one["paths"])),)
+    one["rings"] = [[0, 2]]
+    with pytest.raises(GrowmorphError, match="rings: expected consecutive"):
+        morph_json.from_dict(one)

@@ -98,3 +98,31 @@ def test_colours_are_written_as_hex_and_none_means_none():
         static_svg([circle(8)], size=-1)
     with pytest.raises(InvalidOptionError, match="background"):
         decomposition_svg(a_morph().meta["decomposition"], background="nope")
+
+
+def test_a_morph_with_holes_is_one_evenodd_path_with_a_subpath_per_ring():
+    from ..baselines.holes import glyph
+
+    m = growmorph.morph(glyph("o"), glyph("B"), method="linear")
+    assert len(m.rings) == 3
+    root = ET.fromstring(animated_svg(m, frames=12, precision=2))
+    paths = root.findall(".//s:path", NS)
+    assert len(paths) == 1 and paths[0].get("fill-rule") == "evenodd"
+    values = paths[0].find("s:animate", NS).get("values").split(";")
+    assert len(values) == 12
+    assert {re.sub(r"-?\d+(\.\d+)?", "#", v) for v in values} == {
+        re.sub(r"-?\d+(\.\d+)?", "#", values[0])}  # one command structure for SMIL
+    assert all(v.count("M") == 3 and v.count("Z") == 3 for v in values)
+    # each subpath holds its ring's vertices, in ring order
+    fit = fit_morph(m, 400)
+    for k, t in ((0, 0.0), (11, 1.0)):
+        subs = [s for s in values[k].split("Z") if s]
+        frame = fit(m.at(t))
+        for sub, (lo, hi) in zip(subs, m.rings):
+            xy = np.array(re.findall(r"-?\d+(?:\.\d+)?", sub), float).reshape(-1, 2)
+            np.testing.assert_allclose(xy, frame[lo:hi], atol=6e-3)
+    assert ET.fromstring(animated_svg(a_morph(), frames=2)).find(
+        "s:path", NS).get("fill-rule") == "nonzero"  # one ring: as before
+    # the notebook filmstrip fills holes too
+    strip = ET.fromstring(m._repr_svg_())
+    assert all(p.get("d").count("M") == 3 for p in strip.findall("s:path", NS))
