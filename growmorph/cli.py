@@ -5,7 +5,12 @@
     growmorph inspect FILE.svg
     growmorph compare PAIRS.json --methods perimeter,linear,... --out DIR
 
-SOURCE and TARGET are ``file.svg`` or ``file.svg#id``. Every option is
+SOURCE and TARGET are ``file.svg``, ``file.svg#id`` or ``file.svg#index``
+(the index ``growmorph inspect`` prints); without a selector, what the
+file draws (its drawn shapes united). Shapes with holes or several pieces
+are morphed by ``--method linear``; the other methods take one simple
+outline and say so. ``--source-subpath K`` / ``--target-subpath K`` take
+one subpath's outline instead. Every option is
 checked when the command line is read (status 2, with the option named);
 other errors print one line ``growmorph: error: ...`` saying what to do and
 exit with status 1; ``--debug`` shows the traceback instead. An output
@@ -22,9 +27,20 @@ import numpy as np
 from . import __version__
 from . import options as opt
 from .api import morph
-from .errors import GrowmorphError, InvalidOptionError, NoOverlapError, WriteError
+from .errors import (
+    GrowmorphError,
+    InvalidOptionError,
+    NoOverlapError,
+    UnsupportedShapeError,
+    WriteError,
+)
+from .geometry import signed_area
 from .io.atomic import check_target, is_stdout, write_text
-from .io.svg_in import list_shapes, parse_source, read_shape
+from .io.svg_in import list_shapes, parse_source, read_input, read_shape
+from .shapes import describe, is_simple
+
+#: Methods that morph shapes with holes and several pieces.
+RING_METHODS = ("linear",)
 
 __all__ = ["main"]
 
@@ -47,12 +63,37 @@ def align(source, target, how: str):
     """
     if how == "none":
         return target
+    if not isinstance(source, np.ndarray) or not isinstance(target, np.ndarray):
+        return _align_geometry(source, target, how)
     if how == "centre":
         return target - _centroid(target) + _centroid(source)
     lo_s, hi_s = source.min(axis=0), source.max(axis=0)
     lo_t, hi_t = target.min(axis=0), target.max(axis=0)
     k = (hi_s - lo_s).max() / max((hi_t - lo_t).max(), 1e-300)
     return (target - (lo_t + hi_t) / 2) * k + (lo_s + hi_s) / 2
+
+
+def _align_geometry(source, target, how):
+    """:func:`align` for shapely geometries (shapes with holes or pieces) and rings."""
+    from shapely import affinity
+    from shapely.geometry import Polygon
+
+    def geom(shape):
+        return Polygon(shape) if isinstance(shape, np.ndarray) else shape
+
+    s, t = geom(source), geom(target)
+    if how == "centre":
+        cs, ct = s.centroid, t.centroid
+        moved = affinity.translate(t, cs.x - ct.x, cs.y - ct.y)
+    else:
+        ls, hs = np.reshape(s.bounds, (2, 2))
+        lt, ht = np.reshape(t.bounds, (2, 2))
+        k = (hs - ls).max() / max((ht - lt).max(), 1e-300)
+        ct, cs = (lt + ht) / 2, (ls + hs) / 2
+        moved = affinity.affine_transform(t, [k, 0, 0, k, *(cs - k * ct)])
+    if isinstance(target, np.ndarray):
+        return np.asarray(moved.exterior.coords)[:-1]
+    return moved
 
 
 #: The outputs of ``growmorph morph``: attribute, option.
@@ -127,7 +168,21 @@ def _report(written, stream=None):
 
 
 def warn_uncertified(m, stream=None):
-    """One line on stderr when a morph is known to cross itself (``meta['certified']``)."""
+    """One line on stderr when a morph is known to cross itself (``meta['certified']``).
+
+    A morph of several rings has no certificate yet: its frames are sampled
+    instead (:func:`growmorph.baselines.rings.first_invalid_time`).
+    """
+    if m.meta.get("certified") is None and len(m.rings) > 1:
+        from .baselines.rings import first_invalid_time
+
+        t = first_invalid_time(m, 201)
+        if t is None:
+            return False
+        print(f"growmorph: warning: the rings cross or touch first at t = {t:.2f} (201 frames "
+              "sampled; morphs of several rings are not certified yet); move the shapes or "
+              "try --align centre", file=stream or sys.stderr)
+        return True
     if m.meta.get("certified") is not False:
         return False
     t = m.meta.get("first_invalid_t")
@@ -158,8 +213,17 @@ def cmd_morph(args):
         raise InvalidOptionError(f"--decomposition: the {args.method} method has no core and "
                                  "parts to draw; use a core-increment method "
                                  f"({', '.join(opt.growth_methods())})")
-    source = read_shape(args.source, subpath=args.source_subpath, tolerance=args.tolerance)
-    target = read_shape(args.target, subpath=args.target_subpath, tolerance=args.tolerance)
+    source = _read(args.source, args.source_subpath, args.tolerance)
+    target = _read(args.target, args.target_subpath, args.tolerance)
+    if args.method not in RING_METHODS:
+        for spec, shape in ((args.source, source), (args.target, target)):
+            if not is_simple(shape):
+                what = ("core-increment" if args.method in opt.growth_methods()
+                        else f"the {args.method} baseline")
+                raise UnsupportedShapeError(
+                    f"{spec} draws {describe(shape)}; {what} takes simple shapes only for now "
+                    "(one outline, no holes): --method linear morphs shapes with holes and "
+                    "several pieces")
     target = align(source, target, args.align)
     try:
         m = morph(source, target, **_morph_options(args))
@@ -170,6 +234,13 @@ def cmd_morph(args):
     warn_uncertified(m)
     _report(written)
     return 0
+
+
+def _read(spec, subpath, tolerance):
+    """A ring (simple shapes, or one subpath) or a shapely geometry (holes, pieces)."""
+    if subpath is not None:
+        return read_shape(spec, subpath=subpath, tolerance=tolerance)
+    return read_input(spec, tolerance=tolerance)
 
 
 def cmd_demo(args):
@@ -216,12 +287,27 @@ def cmd_inspect(args):
         print(f"{args.file}: no shape elements")
         return 0
     print(f"{'#':>3} {'id':<24} {'tag':<9} {'vertices':>8} {'subpaths':>8} "
-          f"{'closed':>7} {'valid':>6} {'area':>12}")
+          f"{'closed':>7} {'simple':>6} {'area':>12}  drawn")
     for s in shapes:
         closed = "yes" if all(s.closed) else ("no" if not any(s.closed) else "some")
+        draws = s.draws
+        if s.paint.kind is None:
+            drawn = f"no ({s.paint.why})"
+        elif draws is None:
+            drawn = "no (no area)"
+        elif draws == "stroke":
+            drawn = f"stroke (width {s.paint.stroke_width:g}): {describe(s.region)}"
+        else:
+            drawn = f"fill ({s.paint.fill_rule}): {describe(s.region)}"
         print(f"{s.index:>3} {(s.id or '-')[:24]:<24} {s.tag:<9} {s.n_vertices:>8} "
               f"{len(s.subpaths):>8} {closed:>7} {'yes' if s.valid else 'no':>6} "
-              f"{s.area:>12.6g}")
+              f"{(s.region.area if s.paint.kind else s.area):>12.6g}  {drawn}")
+        if s.paint.kind is not None and len(s.rings) > 1:
+            for k, (kind, ring) in enumerate(s.rings):
+                print(f"{'':>3}   ring {k}: {kind:<8} {len(ring):>6} vertices, "
+                      f"area {abs(signed_area(ring)):.6g}")
+    print("select a shape with FILE.svg#id or FILE.svg#index (# above); without one, "
+          "the drawn shapes are united")
     return 0
 
 
@@ -330,8 +416,9 @@ def _parser():
 
     p = sub.add_parser("morph", help="morph SOURCE into TARGET and write the animation",
                        description="Outputs named '-' go to standard output.")
-    p.add_argument("source", help="file.svg or file.svg#id")
-    p.add_argument("target", help="file.svg or file.svg#id")
+    p.add_argument("source", help="file.svg, file.svg#id or file.svg#index "
+                                   "(default: what the file draws)")
+    p.add_argument("target", help="file.svg, file.svg#id or file.svg#index")
     p.add_argument("-o", "--output", help="animated SVG to write ('-': standard output)")
     p.add_argument("--gif", help="animated GIF to write")
     p.add_argument("--png", help="PNG filmstrip to write")
@@ -350,8 +437,10 @@ def _parser():
     p.add_argument("--align", default="none", choices=opt.ALIGNS,
                    help="place the target: keep the files' positions (default), "
                         "match centroids, or match bounding boxes")
-    p.add_argument("--source-subpath", type=subpath, default=None, metavar="K")
-    p.add_argument("--target-subpath", type=subpath, default=None, metavar="K")
+    p.add_argument("--source-subpath", type=subpath, default=None, metavar="K",
+                   help="morph only subpath K's outline of the source shape")
+    p.add_argument("--target-subpath", type=subpath, default=None, metavar="K",
+                   help="morph only subpath K's outline of the target shape")
     p.add_argument("--tolerance", type=tolerance, default=1e-3,
                    help="curve flattening tolerance, relative to the shape (default 0.001)")
     _render_options(p)

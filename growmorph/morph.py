@@ -173,22 +173,43 @@ class _CertifiedMeta(dict):
 
 
 class PathMorph(Morph):
-    """A morph made of vertex paths: one ring of ``M`` vertices, each on a path.
+    """A morph made of vertex paths: rings of ``M`` vertices in all, each on a path.
 
     Parameters
     ----------
     source, target : (N, 2) float64
+        For several rings, their vertices one ring after the other.
     paths : VertexPaths
-        One path per vertex of the ring, in ring order.
+        One path per vertex, in ring order.
     method : str
     interpolation : {'linear', 'cubic'}
     meta : dict, optional
+    rings : sequence of (start, stop), optional
+        Where each ring is among the ``M`` vertices: consecutive slices from
+        0 to ``M`` (see :attr:`Morph.rings`). By default one ring.
+
+    Notes
+    -----
+    :func:`growmorph.validity` treats the vertices as one ring, so a morph of
+    several rings does not claim a certificate: ``meta["certified"]``,
+    ``meta["first_invalid_t"]`` and ``meta["validity"]`` are ``None`` and
+    ``meta["certified_note"]`` says why.
     """
 
     def __init__(self, source, target, paths: VertexPaths, method: str,
-                 interpolation: str = "linear", meta: dict | None = None):
+                 interpolation: str = "linear", meta: dict | None = None, rings=None):
         check_choice("interpolation", interpolation, INTERPOLATIONS)
-        super().__init__(source, target, method, _CertifiedMeta(meta or {}, self))
+        meta = dict(meta or {})
+        self._rings = None
+        if rings is not None:
+            self._rings = _checked_rings(rings, len(paths))
+            if len(self._rings) > 1:
+                meta.update(certified=None, first_invalid_t=None, validity=None,
+                            certified_note="not certified: the certificate takes one ring, "
+                                           f"this morph has {len(self._rings)}")
+        # the certificate is about 2D outlines; a mesh morph keeps a plain dict
+        super().__init__(source, target, method,
+                         _CertifiedMeta(meta, self) if paths.dim == 2 else meta)
         self.paths = paths
         self.interpolation = interpolation
 
@@ -196,5 +217,31 @@ class PathMorph(Morph):
     def n_vertices(self) -> int:
         return len(self.paths)
 
+    @property
+    def rings(self) -> tuple:
+        """``(start, stop)`` slices of the M vertices, one per ring (see :attr:`Morph.rings`)."""
+        return ((0, self.n_vertices),) if self._rings is None else self._rings
+
+    def _repr_svg_(self) -> str:
+        from .io.svg_out import filmstrip_svg
+
+        return filmstrip_svg(self.frames(5), rings=self.rings)
+
     def _evaluate(self, ts):
         return self.paths.evaluate(ts, self.interpolation)
+
+
+def _checked_rings(rings, m: int) -> tuple:
+    """``rings`` as a tuple of int pairs, checked to cut ``0..m`` into consecutive slices."""
+    try:
+        out = tuple((int(lo), int(hi)) for lo, hi in rings)
+    except (TypeError, ValueError) as err:
+        raise InvalidOptionError(f"rings: expected (start, stop) pairs, got {rings!r}") from err
+    starts = [lo for lo, _ in out]
+    stops = [hi for _, hi in out]
+    if (not out or starts[0] != 0 or stops[-1] != m or starts[1:] != stops[:-1]
+            or any(hi - lo < 1 for lo, hi in out)):
+        raise InvalidOptionError(
+            f"rings: expected consecutive non-empty (start, stop) slices from 0 to {m}, "
+            f"got {list(out)}")
+    return out

@@ -272,6 +272,7 @@ class _Field:
                 break
             root = np.where(step, up, root)
         self.root = root
+        self._chains = {}
 
     def query(self, x, wx):
         """(dist, via, foot, sigma) of points ``x``; ``via`` is the last reflex node or -1."""
@@ -302,14 +303,28 @@ class _Field:
             sigma = np.where(better, self.node_sigma[first], sigma)
         return dist, via, foot, sigma
 
+    def chain(self, k: int) -> list:
+        """The nodes of node ``k``'s shortest path, from the one that sees C0 to ``k``."""
+        if k not in self._chains:
+            up = int(self.pred[k])
+            self._chains[k] = (self.chain(up) if up >= 0 else []) + [k]
+        return self._chains[k]
+
     def path(self, x, via, foot):
         """The shortest path of one point: [foot, bends..., x]."""
-        bends = []
-        k = int(via)
-        while k >= 0:
-            bends.append(self.pts[k])
-            k = int(self.pred[k])
-        return np.vstack([foot[None], np.array(bends[::-1]).reshape(-1, 2), x[None]])
+        bends = self.pts[self.chain(int(via))] if via >= 0 else np.zeros((0, 2))
+        return np.vstack([foot[None], bends, x[None]])
+
+    def path_radii(self, x, via, foot):
+        """The shortest path of a point bent at node ``via``, and its knots' radii.
+
+        The radii of the bends are Dijkstra's distances of the nodes, so paths
+        through one node share their radii exactly.
+        """
+        nodes = self.chain(int(via))
+        pts = np.vstack([foot[None], self.pts[nodes], x[None]])
+        last = self.dist[nodes[-1]] + float(np.hypot(*(x - self.pts[nodes[-1]])))
+        return pts, np.concatenate([[0.0], self.dist[nodes], [last]])
 
 
 def _densify(chain, spacing):
@@ -401,8 +416,7 @@ def geodesic(c1, c0, closed: bool = False, spacing: float | None = None,
     paths = list(straight)
     radii = list(np.column_stack([np.zeros(len(moving)), lengths]))
     for i in np.flatnonzero(via >= 0):
-        paths[i] = field.path(moving[i], via[i], foot[i])
-        radii[i] = _arc(paths[i])
+        paths[i], radii[i] = field.path_radii(moving[i], via[i], foot[i])
 
     # the C0 vertices no path starts at get one of their own
     total = source.sigma[-1]

@@ -3,7 +3,11 @@
 The format (``"format": "growmorph-morph"``, ``"version": 1``) holds the
 normalised source and target rings, the method and its options, the
 interpolation, and the vertex paths: per vertex its knot times and points
-(the thesis's ``(t_j, P_j)`` lists), unpadded. Other tools can evaluate it
+(the thesis's ``(t_j, P_j)`` lists), unpadded. ``"rings"`` lists the
+``[start, stop)`` slices of the rings among the vertices (exteriors
+counter-clockwise, holes clockwise; a file without it has one ring); for
+several rings ``"source_rings"`` and ``"target_rings"`` cut ``"source"``
+and ``"target"`` the same way. Other tools can evaluate it
 without growmorph: between knots a vertex moves linearly (or along a
 monotone cubic with ``"interpolation": "cubic"``); before its first knot and
 after its last it rests.
@@ -53,6 +57,11 @@ def to_dict(morph: PathMorph) -> dict:
         "decomposition": dec.summary() if dec is not None else None,
         "source": morph.source.tolist(),
         "target": morph.target.tolist(),
+        "rings": [list(r) for r in morph.rings],
+        **({"source_rings": _plain(morph.meta["source_rings"]),
+            "target_rings": _plain(morph.meta["target_rings"]),
+            "ring_pairs": _plain(morph.meta.get("ring_pairs", []))}
+           if "source_rings" in morph.meta else {}),
         "paths": [{"t": vp.times[i, :c].tolist(), "p": vp.points[i, :c].tolist()}
                   for i, c in enumerate(vp.counts.tolist())],
     }
@@ -71,8 +80,15 @@ def from_dict(data: dict) -> PathMorph:
         meta = {"options": data.get("options", {}),
                 "part_methods": {int(k): v for k, v in data.get("part_methods", {}).items()},
                 "decomposition_summary": data.get("decomposition")}
+        for key in ("source_rings", "target_rings"):
+            if key in data:
+                meta[key] = tuple((int(lo), int(hi)) for lo, hi in data[key])
+        if "ring_pairs" in data:
+            meta["ring_pairs"] = data["ring_pairs"]
+        rings = data.get("rings")
         return PathMorph(np.asarray(data["source"], float), np.asarray(data["target"], float),
-                         paths, data["method"], data.get("interpolation", "linear"), meta)
+                         paths, data["method"], data.get("interpolation", "linear"), meta,
+                         rings=None if rings is None else [tuple(r) for r in rings])
     except (KeyError, TypeError, ValueError, AttributeError) as err:
         raise GrowmorphError(f"cannot read the morph description: {err}; write it again "
                              "with growmorph.io.morph_json.save or growmorph --json") from err

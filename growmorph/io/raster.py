@@ -54,11 +54,15 @@ def render_frames(morph, frames=60, size: int = 400, fill="#3a7bd5", stroke="#1d
     k = supersample if antialias else 1
     fit = fit_morph(morph, size * k)
     images = []
+    rings = morph.rings
     with Progress(len(f), "rendering", progress) as bar:
         for ring in f:
             img = Image.new("RGB", (size * k, size * k), bg)
-            pts = [tuple(p) for p in fit(ring).tolist()]
-            ImageDraw.Draw(img).polygon(pts, fill=fill_rgb, outline=line, width=max(1, k))
+            if len(rings) == 1:
+                pts = [tuple(p) for p in fit(ring).tolist()]
+                ImageDraw.Draw(img).polygon(pts, fill=fill_rgb, outline=line, width=max(1, k))
+            else:
+                _draw_rings(img, fit(ring), rings, fill_rgb, line, max(1, k))
             if k > 1:
                 img = img.reduce(k)  # box filter: each pixel averages k x k samples
             images.append(img)
@@ -66,6 +70,36 @@ def render_frames(morph, frames=60, size: int = 400, fill="#3a7bd5", stroke="#1d
             if on_frame is not None:
                 on_frame(len(images), len(f))
     return images
+
+
+def _draw_rings(img, frame, rings, fill, line, width):
+    """Fill the rings of one frame by the even-odd rule, then outline them.
+
+    Each ring is filled into its own mask and the masks are combined by
+    exclusive or: a pixel is filled when an odd number of rings cover it,
+    so holes stay open. Collapsed rings (less than a pixel of area) draw
+    nothing, as in SVG.
+    """
+    from PIL import Image, ImageDraw
+
+    from ..geometry import signed_area
+
+    mask = np.zeros((img.size[1], img.size[0]), bool)
+    drawn = []
+    for lo, hi in rings:
+        pts = frame[lo:hi]
+        if abs(signed_area(pts)) < 0.5:
+            continue
+        xy = [tuple(p) for p in pts.tolist()]
+        one = Image.new("1", img.size, 0)
+        ImageDraw.Draw(one).polygon(xy, fill=1)
+        mask ^= np.asarray(one, dtype=bool)
+        drawn.append(xy)
+    img.paste(fill, (0, 0, *img.size), Image.fromarray(mask.astype(np.uint8) * 255, "L"))
+    if line is not None:
+        draw = ImageDraw.Draw(img)
+        for xy in drawn:
+            draw.line(xy + xy[:1], fill=line, width=width)
 
 
 def write_gif(morph, path, frames: int = 60, fps: float | None = None,
@@ -125,6 +159,19 @@ def write_gif(morph, path, frames: int = 60, fps: float | None = None,
     return write_bytes(buf.getvalue(), path, inputs)
 
 
+def _rings_patch(frame, rings, **style):
+    """A matplotlib patch of several rings, filled by the even-odd rule (holes open)."""
+    from matplotlib.patches import PathPatch
+    from matplotlib.path import Path as MplPath
+
+    verts, codes = [], []
+    for lo, hi in rings:
+        r = frame[lo:hi]
+        verts.extend([*r.tolist(), r[0].tolist()])
+        codes.extend([MplPath.MOVETO] + [MplPath.LINETO] * (len(r) - 1) + [MplPath.CLOSEPOLY])
+    return PathPatch(MplPath(verts, codes), **style)
+
+
 def filmstrip_png(morph, path, n: int = 7, size: float = 1.6, fill: str = "#3a7bd5",
                   show_core: bool = True, mark_crossings: bool = True, title: str | None = None,
                   inputs=()):
@@ -164,16 +211,22 @@ def filmstrip_png(morph, path, n: int = 7, size: float = 1.6, fill: str = "#3a7b
     axes = np.atleast_1d(axes)
     dec = morph.meta.get("decomposition")
     scale = scale_of(frames.reshape(-1, 2))
+    rings = morph.rings
     for ax, f, t in zip(axes, frames, np.linspace(0, 1, n)):
-        ax.add_patch(Patch(f, closed=True, facecolor=fill, edgecolor="#1d3d6b", lw=0.6))
+        if len(rings) == 1:
+            ax.add_patch(Patch(f, closed=True, facecolor=fill, edgecolor="#1d3d6b", lw=0.6))
+        else:
+            ax.add_patch(_rings_patch(f, rings, facecolor=fill, edgecolor="#1d3d6b", lw=0.6))
         if show_core and dec is not None:
             ax.add_patch(Patch(dec.core, closed=True, fill=False, edgecolor="#e0a000",
                                lw=0.8, ls="--"))
-        if mark_crossings:
-            pairs = _crossing_pairs(f, scale)
-            for e in np.unique(pairs):
-                s = f[[e, (e + 1) % len(f)]]
-                ax.plot(s[:, 0], s[:, 1], color="red", lw=1.5)
+        if mark_crossings:  # within each ring
+            for start, stop in rings:
+                r = f[start:stop]
+                pairs = _crossing_pairs(r, scale) if len(r) >= 4 else np.empty((0, 2), int)
+                for e in np.unique(pairs):
+                    s = r[[e, (e + 1) % len(r)]]
+                    ax.plot(s[:, 0], s[:, 1], color="red", lw=1.5)
         ax.set_xlim(lo[0] - pad, hi[0] + pad)
         ax.set_ylim(lo[1] - pad, hi[1] + pad)
         ax.set_aspect("equal")

@@ -11,7 +11,7 @@ from .. import options as _opt
 from .atomic import write_text
 
 __all__ = ["Fit", "animated_svg", "decomposition_svg", "filmstrip_svg", "fit_morph",
-           "path_data", "static_svg", "write_text"]
+           "path_data", "rings_path_data", "static_svg", "write_text"]
 
 #: Most decimals of SVG coordinates (in pixels: far below what anyone sees).
 MAX_PRECISION = 12
@@ -63,6 +63,17 @@ def path_data(ring, precision: int = 2) -> str:
     s = _numbers(ring, precision)
     pairs = np.char.add(np.char.add(s[:, 0], " "), s[:, 1])
     return "M" + pairs[0] + "L" + " ".join(pairs[1:].tolist()) + "Z"
+
+
+def rings_path_data(frame, rings, precision: int = 2) -> str:
+    """Path data of a frame of several rings: one closed subpath ``M...Z`` per ring.
+
+    ``rings`` are ``(start, stop)`` slices (:attr:`growmorph.Morph.rings`);
+    every frame of a morph gets the same commands, so SMIL interpolates
+    them. A collapsed ring (all its vertices on one point) draws nothing.
+    Fill it with ``fill-rule="evenodd"``.
+    """
+    return "".join(path_data(frame[lo:hi], precision) for lo, hi in rings)
 
 
 def _svg(size, body, background=None) -> str:
@@ -170,6 +181,8 @@ def animated_svg(morph, frames: int = 60, duration: float = 2.0, loop: bool = Tr
     str
         The SVG document. Every value has the same command structure (the
         morph has a constant vertex count), so browsers interpolate them.
+        A morph of several rings (:attr:`growmorph.Morph.rings`) is one
+        subpath per ring, filled with ``fill-rule="evenodd"``.
 
     Raises
     ------
@@ -186,7 +199,9 @@ def animated_svg(morph, frames: int = 60, duration: float = 2.0, loop: bool = Tr
     background = _opt.colour(background, "background", allow_none=True)
     f = morph.frames(frames)
     fit = fit_morph(morph, size)
-    values = [path_data(fit(ring), precision) for ring in f]
+    rings = morph.rings
+    values = [rings_path_data(fit(frame), rings, precision) for frame in f]
+    rule = "evenodd" if len(rings) > 1 else "nonzero"
     times = np.linspace(0.0, 1.0, len(values))
     if pingpong:
         values = values + values[-2::-1]
@@ -194,21 +209,27 @@ def animated_svg(morph, frames: int = 60, duration: float = 2.0, loop: bool = Tr
     key_times = ";".join(_numbers(times, 4).tolist())
     repeat = 'repeatCount="indefinite"' if loop else 'repeatCount="1" fill="freeze"'
     body = (f'<path d="{values[0]}" fill="{fill}" stroke="{stroke or "none"}" '
-            f'stroke-width="{stroke_width:g}" fill-rule="nonzero">'
+            f'stroke-width="{stroke_width:g}" fill-rule="{rule}">'
             f'<animate attributeName="d" dur="{duration:g}s" {repeat} calcMode="linear" '
             f'keyTimes="{key_times}" values="{";".join(values)}"/></path>')
     return _svg(size, body, background)
 
 
-def filmstrip_svg(frames, cell: int = 120, fill: str = "#3a7bd5", precision: int = 1) -> str:
-    """Frames ``(n, M, 2)`` side by side in one SVG, all on the same scale."""
+def filmstrip_svg(frames, cell: int = 120, fill: str = "#3a7bd5", precision: int = 1,
+                  rings=None) -> str:
+    """Frames ``(n, M, 2)`` side by side in one SVG, all on the same scale.
+
+    ``rings``: the ``(start, stop)`` slices of the rings (default one ring).
+    """
     cell = _opt.whole(cell, "cell", 1)
     precision = _opt.whole(precision, "precision", 0, MAX_PRECISION)
     fill = _opt.colour(fill, "fill")
     f = np.asarray(frames, dtype=np.float64)
+    rings = ((0, f.shape[1]),) if rings is None else tuple(rings)
     fit = Fit(f, cell)
     cells = "".join(
-        f'<path transform="translate({i * cell} 0)" d="{path_data(fit(ring), precision)}" '
-        f'fill="{fill}"/>' for i, ring in enumerate(f))
+        f'<path transform="translate({i * cell} 0)" '
+        f'd="{rings_path_data(fit(frame), rings, precision)}" fill="{fill}" '
+        f'fill-rule="evenodd"/>' for i, frame in enumerate(f))
     return (f'<svg xmlns="http://www.w3.org/2000/svg" width="{cell * len(f)}" '
             f'height="{cell}">{cells}</svg>')

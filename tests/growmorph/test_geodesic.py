@@ -7,6 +7,7 @@ from shapely.geometry import Point, Polygon
 
 import growmorph
 from growmorph import invalid_frames
+from growmorph.certificate import first_crossing_time
 from growmorph.core_increment.geodesic import geodesic
 
 from ..conftest import overlapping_polygons, region_error, square
@@ -122,7 +123,7 @@ def test_growing_from_nothing_keeps_every_c0_vertex():
 
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(overlapping_polygons(wobble=True))
-def test_property_geodesic_frames_are_valid(pair):
+def test_property_geodesic_endpoints_are_exact_and_its_certificate_is_sound(pair):
     a, b = pair
     pa, pb = Polygon(a), Polygon(b)
     assume(pa.is_valid and pb.is_valid and pa.intersection(pb).area > 1e-3)
@@ -130,5 +131,37 @@ def test_property_geodesic_frames_are_valid(pair):
     frames = m.frames(101)
     assert region_error(frames[0], a) < 1e-9
     assert region_error(frames[-1], b) < 1e-9
-    bad = np.flatnonzero(invalid_frames(frames[1:-1]))
-    assert not len(bad), f"invalid inner frames at t = {(bad[:5] + 1) / 100}"
+    # geodesic growth alone is not proved crossing-free (a thin notch can make
+    # neighbouring chords cross): what is claimed must hold
+    if m.meta["certified"]:
+        assert not invalid_frames(frames[1:-1]).any()
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(overlapping_polygons(wobble=True))
+def test_property_the_default_morph_is_valid_whenever_it_says_so(pair):
+    a, b = pair
+    pa, pb = Polygon(a), Polygon(b)
+    assume(pa.is_valid and pb.is_valid and pa.intersection(pb).area > 1e-3)
+    m = growmorph.morph(a, b)
+    frames = m.frames(201)
+    if m.meta["certified"]:
+        assert not invalid_frames(frames[1:-1]).any()
+        assert first_crossing_time(m) is None
+    else:
+        assert m.meta["first_invalid_t"] is not None
+
+
+def test_a_thin_notch_is_where_geodesic_alone_fails_and_auto_falls_back():
+    # found by hypothesis: the source has a thin notch at (-0.77, -0.78)
+    a = np.array([[1.0, 0.0], [0.91354546, 0.40673664], [0.66913061, 0.74314483],
+                  [0.30901699, 0.95105652], [-0.10452846, 0.9945219], [-0.5, 0.8660254],
+                  [-0.80901699, 0.58778525], [-0.9781476, 0.20791169], [-1.05020803, -0.49195033],
+                  [-0.45929878, -1.10615354], [-0.765625, -0.78034822], [-0.10452846, -0.9945219],
+                  [0.30901699, -0.95105652], [0.66913061, -0.74314483], [0.91354546, -0.40673664]])
+    b = np.array([[1.0, 0.0], [-0.5, 0.8660254], [-0.5, -0.8660254]])
+    geo = growmorph.morph(a, b, method="geodesic")
+    assert not geo.meta["certified"] and 0.5 < geo.meta["first_invalid_t"] < 0.7
+    m = growmorph.morph(a, b)
+    assert m.meta["certified"] and "geodesic" not in m.meta["part_methods"].values()
+    assert not invalid_frames(m.frames(201)[1:-1]).any()
