@@ -8,7 +8,7 @@ with :func:`as_ring` on entry; the caller's array is never changed.
 
 import numpy as np
 import shapely
-from shapely.geometry import Polygon
+from shapely.geometry import MultiPolygon, Polygon
 
 from .errors import InvalidOptionError, InvalidShapeError, UnsupportedShapeError
 from .tolerance import scale_of, tol
@@ -67,14 +67,18 @@ def as_ring(shape, name: str = "shape") -> np.ndarray:
     [[1.0, 0.0], [0.0, 1.0], [0.0, 0.0]]
     """
     if isinstance(shape, shapely.Geometry):
+        pieces = len(shape.geoms) if isinstance(shape, MultiPolygon) else 1
+        holes = (sum(len(p.interiors) for p in shape.geoms) if isinstance(shape, MultiPolygon)
+                 else len(shape.interiors) if isinstance(shape, Polygon) else 0)
+        if isinstance(shape, MultiPolygon) or holes:
+            raise UnsupportedShapeError(
+                f"{name}: the shape has {pieces} piece(s) and {holes} hole(s); this method "
+                "takes simple shapes only for now (one outline, no holes): "
+                "method='linear' morphs shapes with holes and several pieces"
+            )
         if not isinstance(shape, Polygon):
             raise InvalidShapeError(
                 f"{name}: expected a Polygon or an (N, 2) array, got a {shape.geom_type}"
-            )
-        if len(shape.interiors):
-            raise UnsupportedShapeError(
-                f"{name}: the polygon has {len(shape.interiors)} hole(s); growmorph takes "
-                "simple polygons without holes for now: pass the exterior ring only"
             )
         if shape.is_empty:
             raise InvalidShapeError(f"{name}: the polygon is empty")

@@ -80,3 +80,11 @@ def test_a_bow_tie_is_reported_as_crossing_at_its_crossing_point():
         as_ring([[0, 0], [2, 2], [2, 0], [0, 2]])
     with pytest.raises(InvalidShapeError, match="all vertices on a line"):
         as_ring([[0, 0], [1, 1], [3, 3]])
+
+
+def test_holes_and_pieces_are_unsupported_with_the_way_out():
+    from shapely.geometry import MultiPolygon
+
+    two = MultiPolygon([Polygon(square()), Polygon(square(5, 5))])
+    with pytest.raises(UnsupportedShapeError, match=r"2 piece\(s\) and 0 hole.*method='linear'"):
+        as_ring(two, "source")
