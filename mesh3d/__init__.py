@@ -15,6 +15,7 @@ from .ccd import Contact, edge_edge, first_contact, point_triangle, triangle_tri
 from .errors import InvalidMeshError, MeshError, OverlayError, ParametrizationError
 from .mesh import DiscMesh, check_disc, check_mesh
 from .mesh_morph import MeshMorph, morph
+from .normals import TVariantNormals, reference_vertex_normals
 from .overlay import PlanarOverlay, Supermesh, overlay_triangulations, supermesh
 from .parametrization import align_boundaries, parametrize
 from .predicates import orient2d
@@ -29,6 +30,7 @@ __all__ = [
     "ParametrizationError",
     "PlanarOverlay",
     "Supermesh",
+    "TVariantNormals",
     "align_boundaries",
     "check_disc",
     "check_mesh",
@@ -39,6 +41,7 @@ __all__ = [
     "overlay_triangulations",
     "parametrize",
     "point_triangle",
+    "reference_vertex_normals",
     "supermesh",
     "triangle_triangle",
 ]

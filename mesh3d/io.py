@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from growmorph.errors import InvalidOptionError
+from growmorph.io.atomic import write_bytes
 
 __all__ = ["load_mesh", "render_filmstrip", "save_frame", "save_gif", "save_gltf"]
 
@@ -91,13 +92,20 @@ def save_gltf(m, path, color="color"):
         c = np.asarray(m.corner_attributes[color][0], np.float64)
         if c.ndim == 3 and c.shape[2] in (3, 4):
             colors = np.clip(c.reshape(-1, c.shape[2]), 0.0, 1.0).astype(np.float32)
+    (n0, bad0), (n1, bad1) = m.normals(0.0, return_mask=True), m.normals(1.0, return_mask=True)
+    # glTF wants unit normals: a vertex whose faces all vanish at one end takes the other's
+    n0 = np.where(bad0[:, None], n1, n0)
+    n1 = np.where(bad1[:, None], n0, n1)
     if colors is not None:  # one vertex per corner
         p0, p1 = p0[faces.ravel()], p1[faces.ravel()]
+        n0, n1 = n0[faces.ravel()], n1[faces.ravel()]
         faces = np.arange(3 * len(faces)).reshape(-1, 3)
     pos = p0.astype(np.float32)
     delta = (p1 - p0).astype(np.float32)
+    nrm = n0.astype(np.float32)
+    ndelta = (n1 - n0).astype(np.float32)  # a morph target's NORMAL is a displacement
     idx = faces.astype(np.uint32)
-    chunks = [idx.tobytes(), pos.tobytes(), delta.tobytes()]
+    chunks = [idx.tobytes(), pos.tobytes(), delta.tobytes(), nrm.tobytes(), ndelta.tobytes()]
     if colors is not None:
         chunks.append(colors.tobytes())
     offsets, blob = [], b""
@@ -115,13 +123,16 @@ def save_gltf(m, path, color="color"):
                     max=pos.max(axis=0).tolist(), min=pos.min(axis=0).tolist()),
         gl.Accessor(bufferView=2, componentType=gl.FLOAT, count=len(delta), type=gl.VEC3,
                     max=delta.max(axis=0).tolist(), min=delta.min(axis=0).tolist()),
+        gl.Accessor(bufferView=3, componentType=gl.FLOAT, count=len(nrm), type=gl.VEC3),
+        gl.Accessor(bufferView=4, componentType=gl.FLOAT, count=len(ndelta), type=gl.VEC3),
     ]
-    attrs = gl.Attributes(POSITION=1)
+    attrs = gl.Attributes(POSITION=1, NORMAL=3)
     if colors is not None:
-        acc.append(gl.Accessor(bufferView=3, componentType=gl.FLOAT, count=len(colors),
+        acc.append(gl.Accessor(bufferView=5, componentType=gl.FLOAT, count=len(colors),
                                type=gl.VEC4 if colors.shape[1] == 4 else gl.VEC3))
-        attrs.COLOR_0 = 3
-    prim = gl.Primitive(attributes=attrs, indices=0, targets=[{"POSITION": 2}], mode=gl.TRIANGLES)
+        attrs.COLOR_0 = 5
+    prim = gl.Primitive(attributes=attrs, indices=0, targets=[{"POSITION": 2, "NORMAL": 4}],
+                        mode=gl.TRIANGLES)
     mesh = gl.Mesh(primitives=[prim], weights=[0.0], extras={"targetNames": ["target"]})
     gltf = gl.GLTF2(scene=0, scenes=[gl.Scene(nodes=[0])], nodes=[gl.Node(mesh=0, name="morph")],
                     meshes=[mesh], accessors=acc, bufferViews=views,
@@ -129,11 +140,12 @@ def save_gltf(m, path, color="color"):
                     asset=gl.Asset(generator="growmorph mesh3d", version="2.0"))
     if path.suffix.lower() == ".glb":
         gltf.set_binary_blob(blob)
-        gltf.save_binary(str(path))
+        data = b"".join(gltf.save_to_bytes())
     else:
         gltf.buffers[0].uri = ("data:application/octet-stream;base64,"
                                + base64.b64encode(blob).decode("ascii"))
-        gltf.save_json(str(path))
+        data = gltf.to_json().encode("utf-8")
+    write_bytes(data, path)  # atomically, never half a file
     return path
 
 
@@ -158,14 +170,14 @@ def save_frame(m, path, t=0.0):
         raise InvalidOptionError(
             f"save_frame: expected .obj, .ply, .stl or .off, got {path.name!r}")
     mesh = trimesh.Trimesh(m.at(t), m.faces, process=False)
-    mesh.export(str(path), file_type=kind)
+    data = mesh.export(file_type=kind)
+    write_bytes(data.encode("utf-8") if isinstance(data, str) else data, path)
     return path
 
 
-def _shade(points, faces, base):
-    """Per-face RGBA: ``base`` times a Lambert term of the face normal."""
-    tri = points[faces]
-    n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+def _shade(normals, faces, base):
+    """Per-face RGBA: ``base`` times a Lambert term of the face's mean vertex normal."""
+    n = normals[faces].sum(axis=1)
     n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
     light = np.array([0.4, -0.5, 0.77])
     light /= np.linalg.norm(light)
@@ -185,7 +197,7 @@ def _draw(ax, m, t, box):
     if c is not None and c.ndim == 3 and c.shape[2] in (3, 4):
         base = np.ones((len(m.faces), 4))
         base[:, :c.shape[2]] = c.mean(axis=1)[:, :4]
-    ax.add_collection3d(Poly3DCollection(p[m.faces], facecolors=_shade(p, m.faces, base),
+    ax.add_collection3d(Poly3DCollection(p[m.faces], facecolors=_shade(m.normals(t), m.faces, base),
                                          edgecolors="none"))
     lo, hi = box
     ax.set_xlim(lo[0], hi[0])
@@ -232,7 +244,7 @@ def render_filmstrip(m, path=None, n=5, size=2.5, dpi=80):
     fig.savefig(buf, format="png")
     if path is None:
         return buf.getvalue()
-    Path(path).write_bytes(buf.getvalue())
+    write_bytes(buf.getvalue(), path)
     return Path(path)
 
 
@@ -267,6 +279,8 @@ def save_gif(m, path, n=21, size=3.0, dpi=80, duration=2.0):
         _draw(fig.add_subplot(1, 1, 1, projection="3d"), m, float(t), box)
         canvas.draw()
         images.append(Image.fromarray(np.asarray(canvas.buffer_rgba())[:, :, :3]))
-    images[0].save(str(path), save_all=True, append_images=images[1:],
+    buf = _io.BytesIO()
+    images[0].save(buf, format="GIF", save_all=True, append_images=images[1:],
                    duration=max(int(1000 * duration / n), 20), loop=0)
+    write_bytes(buf.getvalue(), path)
     return Path(path)

@@ -59,6 +59,7 @@ class MeshMorph(PathMorph):
         self.target_faces = target_faces
         self.face_attributes = dict(face_attributes or {})
         self.corner_attributes = dict(corner_attributes or {})
+        self._normals = None  # t-variant normals, made on first use
 
     @property
     def topology(self) -> np.ndarray:
@@ -73,7 +74,23 @@ class MeshMorph(PathMorph):
         """
         from .ccd import first_contact
 
-        return first_contact(self)
+        # source/target are the input meshes; the supermesh's own ends move linearly
+        return first_contact(self.at(0.0), self.at(1.0), self.faces)
+
+    def normals(self, t, *, return_mask: bool = False):
+        """Unit area-weighted vertex normals at ``t``, exact for the linear motion.
+
+        t-variant normals (thesis 6.2-6.4, :class:`mesh3d.normals.TVariantNormals`):
+        the coefficients are computed once, each frame is a polynomial
+        evaluation. ``(N, 3)`` for a scalar ``t``, ``(T, N, 3)`` for several;
+        zero rows where every face of a vertex has zero area at ``t`` (with
+        ``return_mask``, ``(normals, degenerate)``).
+        """
+        if self._normals is None:
+            from .normals import TVariantNormals
+
+            self._normals = TVariantNormals(self.at(0.0), self.at(1.0), self.faces)
+        return self._normals.vertex(self._times(t), return_mask=return_mask)  # clamped as at(t)
 
     def attributes(self, t) -> dict:
         """Attributes of the supermesh at time ``t`` (thesis eq. 3.5).

@@ -100,3 +100,28 @@ def test_filmstrip_and_gif(m, tmp_path):
     gif = save_gif(m, tmp_path / "m.gif", n=4, size=1.5)
     with Image.open(gif) as im:
         assert im.n_frames == 4
+
+
+def test_gltf_carries_the_normals_of_both_ends(m, tmp_path):
+    path = save_gltf(m, tmp_path / "m.glb")
+    g = pygltflib.GLTF2().load(str(path))
+    prim = g.meshes[0].primitives[0]
+    assert prim.attributes.NORMAL is not None and set(prim.targets[0]) == {"POSITION", "NORMAL"}
+    blob = g.binary_blob()
+
+    def read(i):
+        acc = g.accessors[i]
+        view = g.bufferViews[acc.bufferView]
+        return np.frombuffer(blob[view.byteOffset:view.byteOffset + view.byteLength],
+                             np.float32).reshape(-1, 3)
+    n0 = read(prim.attributes.NORMAL)
+    n1 = n0 + read(prim.targets[0]["NORMAL"])
+    faces = m.faces if len(n0) == m.n_vertices else None
+    if faces is not None:
+        np.testing.assert_allclose(n0, m.normals(0.0), atol=1e-6)
+        np.testing.assert_allclose(n1, m.normals(1.0), atol=1e-6)
+    else:  # one vertex per corner
+        np.testing.assert_allclose(n0, m.normals(0.0)[m.faces.ravel()], atol=1e-6)
+        np.testing.assert_allclose(n1, m.normals(1.0)[m.faces.ravel()], atol=1e-6)
+    loaded = trimesh.load(str(path), force="mesh", process=False)
+    assert len(loaded.faces) == len(m.faces)

@@ -109,3 +109,18 @@ def test_never_changes_the_callers_arrays():
     morph(A, B).at(0.5)[:] = 0
     for x, y in zip((*A, *B), copies):
         np.testing.assert_array_equal(x, y)
+
+
+def test_normals_are_exact_for_the_linear_motion():
+    from mesh3d.normals import reference_vertex_normals
+
+    m = morph(*pair())
+    for t in (0.0, 0.3, 1.0):
+        np.testing.assert_allclose(m.normals(t), reference_vertex_normals(m.at(t), m.faces),
+                                   atol=1e-12)
+    assert m.normals([0.2, 0.8]).shape == (2, m.n_vertices, 3)
+
+
+def test_first_contact_of_a_morph_that_never_touches_itself_is_none():
+    m = morph(*pair())
+    assert m.first_contact() is None

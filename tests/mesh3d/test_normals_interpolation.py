@@ -175,6 +175,7 @@ def test_quaternions_round_trip_rotation_matrices(axis, angle):
     r = rotation(axis, angle)
     q = matrix_to_quaternion(r)
     np.testing.assert_allclose(np.linalg.norm(q), 1.0, atol=1e-12)
+    assert q[0] >= 0  # of q and -q, the one with w >= 0
     np.testing.assert_allclose(quaternion_normal(q), r[:, 2], atol=1e-12)
     for v in np.eye(3):
         np.testing.assert_allclose(rotate(q, v), r @ v, atol=1e-12)
@@ -314,3 +315,100 @@ def test_t_variant_normals_corrected_towards_angle_weights():
         tv.corrected(want[0][:-1], want[1])
     c32 = TVariantNormals(v0, v1, f, dtype="float32").corrected(*want)
     assert c32.vertex(0.5).dtype == np.float32
+
+
+# -- each method is the function it names (the contract of the comparison) ------------
+
+
+def test_each_face_method_interpolates_the_exact_keys_it_names():
+    v0, v1, f = random_pair(13)
+    tv = TVariantNormals(v0, v1, f)
+    ts = np.array([0.1, 0.45, 0.8])
+
+    def keys(*times):
+        return exact_faces(tv, np.array(times))
+
+    want = {
+        "linear": lerp(*keys(0.0, 1.0), ts),
+        "quadratic": lagrange(keys(0.0, 0.5, 1.0), [0.0, 0.5, 1.0], ts),
+        "cubic": lagrange(keys(0.0, 1 / 3, 2 / 3, 1.0), [0.0, 1 / 3, 2 / 3, 1.0], ts),
+        "t-variant": exact_faces(tv, ts),
+        "vector-slerp": slerp(*keys(0.0, 1.0), ts),
+        "de-casteljau": spherical_de_casteljau(keys(0.0, 1 / 3, 2 / 3, 1.0), ts),
+        "quaternion-slerp": quaternion_slerp(v0[f], v1[f], ts),
+    }
+    assert set(want) == set(FACE_METHODS)
+    for method, w in want.items():
+        np.testing.assert_allclose(interpolate_face_normals(tv, ts, method), w, atol=1e-12,
+                                   err_msg=method)
+    # the methods differ from each other in between
+    got = {m: interpolate_face_normals(tv, ts, m) for m in FACE_METHODS}
+    for a in FACE_METHODS:
+        for b in FACE_METHODS:
+            if a < b:
+                assert np.abs(got[a] - got[b]).max() > 1e-6, (a, b)
+
+
+def test_each_vertex_method_interpolates_exact_vertex_normals():
+    v0, v1, f = random_pair(14)
+    tv = TVariantNormals(v0, v1, f)
+    ts = np.array([0.2, 0.7])
+    k = tv.vertex
+    want = {
+        "linear": lerp(k(0.0), k(1.0), ts),
+        "quadratic": lagrange(k([0.0, 0.5, 1.0]), [0.0, 0.5, 1.0], ts),
+        "cubic": lagrange(k([0.0, 1 / 3, 2 / 3, 1.0]), [0.0, 1 / 3, 2 / 3, 1.0], ts),
+        "t-variant": k(ts),
+        "vector-slerp": slerp(k(0.0), k(1.0), ts),
+        "de-casteljau": spherical_de_casteljau(k([0.0, 1 / 3, 2 / 3, 1.0]), ts),
+    }
+    assert set(want) == set(VERTEX_METHODS)
+    for method, w in want.items():
+        np.testing.assert_allclose(interpolate_vertex_normals(tv, ts, method), w, atol=1e-12,
+                                   err_msg=method)
+
+
+def test_lagrange_of_one_key_is_that_key():
+    np.testing.assert_allclose(lagrange([[0.0, 0, 2]], [0.3], [0.0, 0.9]), [[0, 0, 1]] * 2)
+
+
+def test_measures_in_radians_and_histogram_bins():
+    a = np.array([[0.0, 0, 1], [1, 0, 0]])
+    b = np.array([[0.0, 1, 0], [1, 0, 0]])
+    assert aae(a, b, degrees=False) == pytest.approx(np.pi / 2)
+    h = adh(a, b)  # 3-degree bins by default, as in figure 6.11
+    assert len(h.edges) == 61 and h.edges[1] == 3.0 and h.edges[-1] == 180.0
+    assert h.fractions[0] == 0.5 and h.fractions[30] == 0.5
+    np.testing.assert_allclose(adh(a, b, bin_width=180).fractions, [1.0])
+    assert adh(a, b, bin_width=0.5).fractions.shape == (360,)
+    with pytest.raises(InvalidOptionError, match="bin_width"):
+        adh(a, b, bin_width=181)
+
+
+@pytest.mark.parametrize("call,match", [
+    (lambda: slerp([0, 1], [0, 0, 1], 0.5), "^n0: expected an"),
+    (lambda: slerp([0, 0, 1], [0, np.nan, 1], 0.5), "^n1: expected finite"),
+    (lambda: angles([0, 0, 1], [0, 1]), "^b: expected an"),
+    (lambda: lagrange([[0, 1]], [0.0], 0.5), "^keys: expected an"),
+    (lambda: spherical_de_casteljau([[0, 1], [1, 0]], 0.5), "^controls: expected an"),
+    (lambda: correction_quaternions([0, 0, 1], [np.inf, 0, 0]), "^exact: expected finite"),
+    (lambda: QuaternionCorrection([[0, 0, 1]], [[0, 0, 1]], [[0, 0, 1]], [[0, 1]]),
+     "^exact1: expected an"),
+    (lambda: QuaternionCorrection([[0, 0, 1]], [[0, 0, 1]], [[0, 0, 1]],
+                                  [[0, 0, 1], [0, 0, 1]]), "^QuaternionCorrection: expected"),
+    (lambda: QuaternionCorrection([[0, 0, 1]] * 2, [[0, 0, 1]] * 2, [[0, 0, 1]] * 2,
+                                  [[0, 0, 1]] * 2)(np.zeros((3, 3)), 0.5),
+     "^fake: expected shape \\(2, 3\\)"),
+])
+def test_bad_vectors_are_named_in_the_message(call, match):
+    with pytest.raises(InvalidMeshError, match=match):
+        call()
+
+
+def test_corrected_normals_check_their_targets():
+    tv = TVariantNormals(*random_pair(0))
+    good = tv.vertex(0.0)
+    with pytest.raises(InvalidMeshError, match="^exact0: expected one normal per vertex"):
+        tv.corrected(good[:3], good)
+    with pytest.raises(InvalidMeshError, match="^exact1: expected finite"):
+        tv.corrected(good, np.full_like(good, np.nan))
