@@ -11,9 +11,12 @@ which a proper crossing can begin: this is continuous collision detection in
 sampled frames.
 
 The broad phase works on pieces of motion, not on frames: every vertex's
-path segment (between its own knots) and every edge's piece (between the
-knots of its two ends) gets a box in space; GEOS's STRtree pairs the boxes
-that meet, and pairs whose time spans do not overlap are dropped. The
+path segment (between its own knots, with knots where nothing bends
+dropped) and every edge's piece (between the knots of its two ends) gets a
+box in space, cut into a few time slabs laid side by side; a sweep
+(:func:`growmorph.geometry.box_pairs`) pairs the boxes that meet, pairs
+whose time spans do not overlap are dropped, and so are pairs that both
+rest and edges of zero length (between stacked vertices). The
 narrow phase solves all quadratics at once; at each root the vertex's two
 edges are tested against the edge just after it (half-way to the next root
 of the same pair): a proper crossing there is a crossing of the outline.
