@@ -5,7 +5,7 @@ without a closing vertex. Every function taking a shape also takes a shapely
 ``Polygon``.
 """
 
-from . import core_increment  # the package, callable as core_increment(source, target, ...)
+from . import core_increment
 from .api import METHODS, morph
 from .certificate import Validity, invalid_frames, validity
 from .core_increment import Decomposition, Part, decompose
@@ -19,7 +19,8 @@ from .errors import (
     UnsupportedShapeError,
 )
 from .geometry import as_ring, crossing_frames, proper_crossings, resample
-from .morph import Morph, PathMorph
+from .io import svg_out as _svg_out  # noqa: F401, E402  (draws morphs in Jupyter)
+from .morphs import Morph, PathMorph
 from .paths import VertexPaths
 
 __version__ = "0.1.0"

@@ -5,7 +5,7 @@ import inspect
 from .baselines import edge_angle, linear, merging, sederberg
 from .core_increment import core_increment
 from .errors import InvalidOptionError
-from .morph import Morph
+from .morphs import Morph
 
 __all__ = ["DEFAULT_METHOD", "METHODS", "morph"]
 

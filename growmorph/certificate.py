@@ -170,7 +170,7 @@ def first_crossing_time(morph, eps: float | None = None):
     Examples
     --------
     >>> import numpy as np, growmorph
-    >>> from growmorph.morph import PathMorph
+    >>> from growmorph.morphs import PathMorph
     >>> sq = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float)
     >>> end = sq.copy(); end[2] = [-1, 0.5]    # vertex 2 passes through edge 3-0
     >>> vp = growmorph.VertexPaths(np.tile([0.0, 1.0], (4, 1)), np.stack([sq, end], axis=1))

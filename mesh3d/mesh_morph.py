@@ -3,7 +3,7 @@
 :func:`morph` merges the two disc meshes' topologies (:func:`mesh3d.overlay.supermesh`)
 and moves every supermesh vertex on a straight line from its place on the
 source surface (t = 0) to its place on the target surface (t = 1): a
-:class:`growmorph.morph.PathMorph` with two-knot paths, whose topology is the
+:class:`growmorph.morphs.PathMorph` with two-knot paths, whose topology is the
 supermesh's face array. Attributes are carried by the face maps (thesis 4.3):
 per-face values of a source face go to the supermesh faces in it, per-corner
 (or per-vertex) values by barycentric coordinates of the corners in it.
@@ -12,7 +12,7 @@ per-face values of a source face go to the supermesh faces in it, per-corner
 import numpy as np
 
 from growmorph.errors import InvalidOptionError
-from growmorph.morph import PathMorph
+from growmorph.morphs import PathMorph
 from growmorph.paths import VertexPaths
 
 from .overlay import Supermesh, supermesh

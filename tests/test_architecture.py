@@ -12,4 +12,24 @@ def test_import_contracts_are_kept():
     assert shutil.which("lint-imports"), "install the dev extra: pip install -e '.[dev]'"
     res = subprocess.run(["lint-imports"], cwd=REPO, capture_output=True, text=True)
     assert res.returncode == 0, res.stdout[-2000:]
-    assert "3 kept, 0 broken" in res.stdout
+    assert "4 kept, 0 broken" in res.stdout
+
+
+def test_no_name_shadows_a_module():
+    """``import pkg.x`` is always a module: no function or class takes a module's name."""
+    import importlib
+    import pkgutil
+    import types
+
+    for root in ("growmorph", "mesh3d", "gui"):
+        pkg = importlib.import_module(root)
+        for info in pkgutil.walk_packages(pkg.__path__, root + "."):
+            if info.name.endswith(".__main__") or (
+                    info.name.startswith("gui.") and info.name != "gui.model"):
+                continue  # entry points run on import; the widgets import Qt
+            parent, _, name = info.name.rpartition(".")
+            mod = importlib.import_module(parent)
+            importlib.import_module(info.name)
+            value = getattr(mod, name, None)
+            assert isinstance(value, types.ModuleType), (
+                f"{parent}.{name} is a {type(value).__name__}, not the module {info.name}")

@@ -6,9 +6,9 @@
 - :func:`edge_angle`: intrinsic interpolation of edge lengths and angles (Sederberg et al. 1993).
 """
 
-from .edge_angle import EdgeAngleMorph, edge_angle
-from .linear import linear
-from .merging import merging
-from .sederberg import sederberg
+from ._edge_angle import EdgeAngleMorph, edge_angle
+from ._linear import linear
+from ._merging import merging
+from ._sederberg import sederberg
 
 __all__ = ["EdgeAngleMorph", "edge_angle", "linear", "merging", "sederberg"]

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from ..morph import PathMorph
+from ..morphs import PathMorph
 from ..paths import VertexPaths
 
 

@@ -4,24 +4,21 @@ The intersection of the two shapes (the core) stays fixed; the parts of the
 source wither into it and the parts of the target grow out of it. No
 correspondence is computed.
 
-This package is callable: ``growmorph.core_increment(source, target, ...)``
-is :func:`core_increment`, while ``growmorph.core_increment.growing`` and
-the other steps stay importable as modules.
+The front is :func:`core_increment` (``growmorph.morph`` calls it for the
+growing methods); the steps are modules: :mod:`.decomposition`, :mod:`.growing`,
+:mod:`.geodesic`, :mod:`.auto`, :mod:`.merger`.
 """
-
-import sys
-import types
 
 import numpy as np
 
 from ..errors import InvalidOptionError, check_choice
 from ..geometry import as_ring
 from ..geometry import resample as resample_ring
-from ..morph import PathMorph
+from ..morphs import PathMorph
 from .auto import choose
-from .decompose import GROW, VANISH, Decomposition, Part, decompose, decompose_rings
+from .decomposition import GROW, VANISH, Decomposition, Part, decompose, decompose_rings
 from .growing import GROWING_METHODS, GrowthPaths, grow
-from .merge import SCHEDULES, TIMINGS, merge
+from .merger import SCHEDULES, TIMINGS, merge
 
 __all__ = [
     "GROW",
@@ -104,7 +101,7 @@ def core_increment(source, target, method: str = "perimeter", *, core=None,
         (``'auto'``: the mean edge length of both). Changes the look a lot
         (8.2.6); the outlines themselves are kept exactly.
     timing : {'steps', 'arc'}
-        Equal time per topological step, or equal speed (see :mod:`.merge`).
+        Equal time per topological step, or equal speed (see :mod:`.merger`).
     interpolation : {'linear', 'cubic'}
         Between knots: straight, or shape-preserving cubic (PCHIP).
     schedule : {None, 'simultaneous', 'sequential'}
@@ -179,13 +176,3 @@ def core_increment(source, target, method: str = "perimeter", *, core=None,
         m.meta.update(certified=certificate.certified,
                       first_invalid_t=certificate.first_invalid_t, validity=certificate)
     return m
-
-
-class _CallablePackage(types.ModuleType):
-    """The package, callable as its main function (the function and the package share a name)."""
-
-    def __call__(self, *args, **kwargs):
-        return core_increment(*args, **kwargs)
-
-
-sys.modules[__name__].__class__ = _CallablePackage

@@ -22,10 +22,10 @@ is latest. The result is deterministic for the same input.
 import numpy as np
 
 from ..geometry import crossing_frames
-from ..morph import PathMorph
-from .decompose import Decomposition
+from ..morphs import PathMorph
+from .decomposition import Decomposition
 from .growing import grow
-from .merge import merge
+from .merger import merge
 
 __all__ = ["AUTO_CANDIDATES", "choose"]
 

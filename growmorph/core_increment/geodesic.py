@@ -345,7 +345,7 @@ def geodesic(c1, c0, closed: bool = False, spacing: float | None = None,
     ----------
     c1 : (n1 + 2, 2) float64
         The free chain from ``v_I0`` to ``v_I1`` (for ``closed``: the cut
-        chain of a part around the whole core, as :mod:`.decompose` gives it).
+        chain of a part around the whole core, as :mod:`.decomposition` gives it).
     c0 : (n0 + 2, 2) float64
         The contact chain (for ``closed``: the core ring, closed).
     closed : bool

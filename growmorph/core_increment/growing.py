@@ -5,7 +5,7 @@ both from ``v_I0`` to ``v_I1``, and returns the *growing* paths: for each
 moving vertex, in order along C1, the polyline from its place on C0
 (collapsed, t = 0) to its place on C1 (grown, t = 1). A vanishing part plays
 them backwards (8.2.1). Knots are topological steps; timing turns them into
-times later (:mod:`.merge`).
+times later (:mod:`.merger`).
 
 Topological levels (8.2.1): the C1 vertex ``k`` (1..n1) has level
 ``d = min(k, n1 + 1 - k)``, the C0 vertex ``j`` level ``-min(j, n0 + 1 - j)``;

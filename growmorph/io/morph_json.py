@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import GrowmorphError
-from ..morph import PathMorph
+from ..morphs import PathMorph
 from ..paths import VertexPaths
 from .atomic import write_text
 

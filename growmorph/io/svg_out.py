@@ -7,6 +7,7 @@ whatever units the shapes came in.
 
 import numpy as np
 
+from .. import morphs as _morphs
 from .. import options as _opt
 from .atomic import write_text
 
@@ -233,3 +234,7 @@ def filmstrip_svg(frames, cell: int = 120, fill: str = "#3a7bd5", precision: int
         f'fill-rule="evenodd"/>' for i, frame in enumerate(f))
     return (f'<svg xmlns="http://www.w3.org/2000/svg" width="{cell * len(f)}" '
             f'height="{cell}">{cells}</svg>')
+
+
+# Jupyter draws morphs with this: the core never imports the io layer.
+_morphs.svg_filmstrip = filmstrip_svg

@@ -18,7 +18,7 @@ from .._progress import Progress
 from ..api import morph
 from ..errors import GrowmorphError, InvalidOptionError
 from ..io.atomic import write_text
-from ..morph import PathMorph
+from ..morphs import PathMorph
 from . import metrics as M
 
 __all__ = ["METRICS", "Table", "compare"]

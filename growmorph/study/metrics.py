@@ -11,7 +11,7 @@ from shapely.geometry import Polygon
 from ..certificate import first_crossing_time as _first_crossing_time
 from ..certificate import invalid_frames
 from ..geometry import crossing_frames, signed_area
-from ..morph import PathMorph
+from ..morphs import PathMorph
 from ..tolerance import scale_of, tol
 
 __all__ = [

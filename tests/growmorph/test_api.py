@@ -43,10 +43,15 @@ def test_repr_svg_is_a_filmstrip():
     assert "method='perimeter'" in repr(m)
 
 
-def test_core_increment_is_callable_and_a_package():
-    import growmorph.core_increment.growing as growing
+def test_core_increment_is_a_package_with_its_front_function():
+    import types
 
-    m = growmorph.core_increment(square(), square(1, 1), method="projection")
+    import growmorph.core_increment.growing as growing
+    from growmorph.core_increment import core_increment
+
+    assert isinstance(growmorph.core_increment, types.ModuleType)
+    assert not callable(growmorph.core_increment)
+    m = core_increment(square(), square(1, 1), method="projection")
     assert m.method == "projection" and "projection" in growing.GROWING_METHODS
 
 

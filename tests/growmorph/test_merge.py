@@ -4,9 +4,9 @@ import numpy as np
 from shapely.geometry import Polygon
 
 from growmorph import proper_crossings
-from growmorph.core_increment.decompose import Decomposition, Part
+from growmorph.core_increment.decomposition import Decomposition, Part
 from growmorph.core_increment.growing import grow
-from growmorph.core_increment.merge import merge
+from growmorph.core_increment.merger import merge
 
 from ..conftest import region_error
 

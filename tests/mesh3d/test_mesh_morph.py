@@ -5,7 +5,7 @@ import pytest
 import trimesh
 
 from growmorph.errors import InvalidOptionError
-from growmorph.morph import PathMorph
+from growmorph.morphs import PathMorph
 from mesh3d.mesh_morph import MeshMorph, morph
 
 from ..conftest import delaunay_disc

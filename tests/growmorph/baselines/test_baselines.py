@@ -4,8 +4,8 @@ from shapely.geometry import Polygon
 
 import growmorph
 from growmorph import InvalidOptionError, InvalidShapeError, UnsupportedShapeError
-from growmorph.baselines.merging import star_point
-from growmorph.baselines.sederberg import correspondence, turning_angles
+from growmorph.baselines._merging import star_point
+from growmorph.baselines._sederberg import correspondence, turning_angles
 
 from ...conftest import circle, region_error, square, star
 

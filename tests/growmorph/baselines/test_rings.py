@@ -9,7 +9,7 @@ from shapely.ops import polylabel
 
 import growmorph
 from growmorph import InvalidOptionError
-from growmorph.baselines.linear import linear
+from growmorph.baselines import linear
 from growmorph.baselines.rings import assign, pair_rings
 from growmorph.geometry import signed_area
 from growmorph.shapes import as_polygons
@@ -144,7 +144,7 @@ def test_assignment_costs_do_not_depend_on_units():
 
 def test_rings_must_cut_the_vertices_into_slices():
     m = growmorph.morph(glyph("o"), glyph("B"), method="linear")
-    from growmorph.morph import PathMorph
+    from growmorph.morphs import PathMorph
 
     for bad in ([(0, 3)], [(0, 0), (0, m.n_vertices)], [(0, 5), (6, m.n_vertices)], "x"):
         with pytest.raises(InvalidOptionError, match="rings: expected"):
@@ -178,7 +178,7 @@ def test_sampled_validity_finds_rings_that_cross():
     m = growmorph.morph(box(0, 0, 4, 4).difference(box(1, 1, 2, 2)),
                         box(10, 0, 14, 4).difference(box(12, 1, 13, 2)), method="linear")
     assert first_invalid_time(m) is None  # hole and exterior travel together
-    from growmorph.morph import PathMorph
+    from growmorph.morphs import PathMorph
     from growmorph.paths import VertexPaths
 
     # a hand-made morph whose hole slides out through the exterior's edge

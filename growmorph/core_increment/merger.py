@@ -29,7 +29,7 @@ import numpy as np
 
 from ..errors import check_choice
 from ..paths import VertexPaths
-from .decompose import VANISH, Decomposition
+from .decomposition import VANISH, Decomposition
 from .growing import GrowthPaths
 
 __all__ = ["SCHEDULES", "TIMINGS", "merge"]

@@ -15,6 +15,11 @@ from .paths import INTERPOLATIONS, VertexPaths
 
 __all__ = ["Morph", "PathMorph"]
 
+#: Draws frames for Jupyter: ``(frames, rings=...) -> SVG text``. Set by
+#: :mod:`growmorph.io.svg_out` when it loads (``import growmorph`` does), so
+#: that the core never imports the io layer.
+svg_filmstrip = None
+
 
 class Morph:
     """A shape transformation from ``source`` (t = 0) to ``target`` (t = 1).
@@ -131,10 +136,11 @@ class Morph:
             return polys[0]
         return MultiPolygon(polys) if polys else Polygon()
 
-    def _repr_svg_(self) -> str:
-        from .io.svg_out import filmstrip_svg
-
-        return filmstrip_svg(self.frames(5))
+    def _repr_svg_(self):
+        """A filmstrip for Jupyter, drawn by the io layer (None before it is loaded)."""
+        if svg_filmstrip is None:
+            return None
+        return svg_filmstrip(self.frames(5), rings=self.rings)
 
     def __repr__(self) -> str:
         return (f"<{type(self).__name__} method={self.method!r} vertices={self.n_vertices} "
@@ -221,11 +227,6 @@ class PathMorph(Morph):
     def rings(self) -> tuple:
         """``(start, stop)`` slices of the M vertices, one per ring (see :attr:`Morph.rings`)."""
         return ((0, self.n_vertices),) if self._rings is None else self._rings
-
-    def _repr_svg_(self) -> str:
-        from .io.svg_out import filmstrip_svg
-
-        return filmstrip_svg(self.frames(5), rings=self.rings)
 
     def _evaluate(self, ts):
         return self.paths.evaluate(ts, self.interpolation)

@@ -4,7 +4,7 @@ import numpy as np
 from shapely.geometry import MultiPolygon
 
 from ..geometry import as_ring, subdivide_to
-from ..morph import PathMorph
+from ..morphs import PathMorph
 from ..paths import VertexPaths
 from ..shapes import as_polygons, is_simple
 from ._common import best_shift, straight_morph

@@ -6,10 +6,10 @@ import numpy as np
 
 from ..errors import InvalidOptionError, check_choice
 from ..geometry import as_ring
-from ..morph import Morph
+from ..morphs import Morph
 from ..tolerance import tol
-from .merging import merging
-from .sederberg import correspondence
+from ._merging import merging
+from ._sederberg import correspondence
 
 __all__ = ["CORRESPONDENCES", "EdgeAngleMorph", "edge_angle"]
 
