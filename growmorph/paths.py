@@ -79,18 +79,6 @@ class VertexPaths:
             counts[i] = n
         return cls(tt, pp, counts)
 
-    @classmethod
-    def concatenate(cls, blocks):
-        """Stack several VertexPaths (same D) into one, padding to the largest K."""
-        k = max(b.times.shape[1] for b in blocks)
-        times = [np.pad(b.times, ((0, 0), (0, k - b.times.shape[1])), mode="edge") for b in blocks]
-        points = [
-            np.pad(b.points, ((0, 0), (0, k - b.points.shape[1]), (0, 0)), mode="edge")
-            for b in blocks
-        ]
-        return cls(np.concatenate(times), np.concatenate(points),
-                   np.concatenate([b.counts for b in blocks]))
-
     def __len__(self):
         return len(self.counts)
 

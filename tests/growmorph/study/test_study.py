@@ -171,3 +171,13 @@ def test_first_crossing_time_is_never_later_than_sampling_finds(seed):
             m.at(min(t + 1e-7, 1.0)), growmorph.tolerance.scale_of(m.frames(5).reshape(-1, 2))))\
             or growmorph.crossing_frames(m.frames(np.linspace(t, min(t + 1e-3, 1.0), 50)),
                                          inner_only=False).any()
+
+
+def test_the_built_in_examples_are_a_study_too():
+    from growmorph.study.datasets import example_pairs
+
+    pairs = example_pairs()
+    assert {p["name"] for p in pairs} == {"tentacles", "horns", "spiral"}
+    table = compare(pairs, ["geodesic", "perimeter"], frames=11, metrics=["crossings"])
+    assert len(table) == 6 and set(table.column("status")) == {"ok"}
+    assert all(r["crossing_frames"] == 0 for r in table.rows if r["method"] == "geodesic")
