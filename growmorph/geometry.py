@@ -17,6 +17,7 @@ __all__ = [
     "as_ring",
     "box_pairs",
     "crossing_frames",
+    "crossing_pairs",
     "proper_crossings",
     "resample",
     "ring_polygon",
@@ -158,7 +159,7 @@ def resample(ring, edge_length: float) -> np.ndarray:
     return p[start] + frac[:, None] * d[start]
 
 
-def _crossing_pairs(ring, scale, period=None):
+def crossing_pairs(ring, scale, period=None):
     """Index pairs (a, b) of non-adjacent edges of ``ring`` that cross properly.
 
     With ``period`` the array holds several rings of ``period`` vertices one
@@ -260,7 +261,7 @@ def proper_crossings(ring, scale: float | None = None) -> int:
     p = np.asarray(ring, dtype=np.float64)
     if len(p) < 4:
         return 0
-    return len(_crossing_pairs(p, scale_of(p) if scale is None else scale))
+    return len(crossing_pairs(p, scale_of(p) if scale is None else scale))
 
 
 def crossing_frames(frames, inner_only: bool = True) -> np.ndarray:
@@ -279,7 +280,7 @@ def crossing_frames(frames, inner_only: bool = True) -> np.ndarray:
     scale = scale_of(f.reshape(-1, 2))
     shifted = f[sel].copy()
     shifted[:, :, 0] += (3.0 * scale) * np.arange(len(sel))[:, None]
-    pairs = _crossing_pairs(shifted.reshape(-1, 2), scale, period=m)
+    pairs = crossing_pairs(shifted.reshape(-1, 2), scale, period=m)
     out[sel] = np.bincount(pairs[:, 0] // m, minlength=len(sel)) if len(pairs) else 0
     return out
 

@@ -23,6 +23,9 @@ class Tolerance:
     #: when crossings are counted: vertices sliding along an edge are
     #: collinear with it up to rounding, and must not count as crossing it.
     collinear: float = 1e-9
+    #: Relative slack of comparisons between lengths or areas of one shape
+    #: (snapping to a value, "no larger than", monotonicity of an area curve).
+    relative: float = 1e-9
 
 
 tol = Tolerance()

@@ -7,7 +7,7 @@ import numpy as np
 from ..errors import InvalidOptionError, check_choice
 from ..geometry import as_ring
 from ..morphs import Morph
-from ..tolerance import tol
+from ..tolerance import TINY, tol
 from ._merging import merging
 from ._sederberg import correspondence
 
@@ -25,7 +25,7 @@ def _edges(p):
     d = np.roll(p, -1, axis=0) - p
     length = np.hypot(d[:, 0], d[:, 1])
     ang = np.arctan2(d[:, 1], d[:, 0])
-    real = length > tol.length * max(float(length.max()), 1e-300)
+    real = length > tol.length * max(float(length.max()), TINY)
     if not real.any():
         return length, np.zeros_like(ang)
     idx = np.maximum.accumulate(np.where(real, np.arange(len(p)), -1))
@@ -65,7 +65,7 @@ class EdgeAngleMorph(Morph):
         self.turn1 = np.diff(a1)
         self.first0 = a0[0]
         self.first_turn = (a1[0] - a0[0] + np.pi) % (2 * np.pi) - np.pi
-        mean = max(float(np.mean(self.l0 + self.l1)) / 2, 1e-300)
+        mean = max(float(np.mean(self.l0 + self.l1)) / 2, TINY)
         self.weights = np.maximum(np.abs(self.l0 - self.l1), 1e-3 * mean)
         self.centre0 = self.start.mean(axis=0)
         self.centre1 = self.end.mean(axis=0)

@@ -6,6 +6,7 @@ from shapely.geometry import Polygon, box
 
 from ..errors import UnsupportedShapeError, check_choice
 from ..geometry import arc_parameters, as_ring
+from ..tolerance import tol
 from ._common import straight_morph
 
 __all__ = ["PARAMETRISATIONS", "merging", "star_point"]
@@ -25,7 +26,7 @@ def star_point(ring):
         t = e / (np.hypot(*e) or 1.0)
         half = Polygon([a - big * t, a + big * t, a + big * t + big * n, a - big * t + big * n])
         kernel = kernel.intersection(half)
-        if kernel.is_empty or kernel.area <= 1e-12 * big * big:
+        if kernel.is_empty or kernel.area <= tol.area * big * big:
             return None
     return np.asarray(shapely.centroid(kernel).coords[0])
 
@@ -50,7 +51,7 @@ def _at(ring, params, u):
     return np.column_stack([x, y])
 
 
-def _snap(u, ref, eps: float = 1e-9):
+def _snap(u, ref, eps: float = tol.relative):
     """``u`` with values within ``eps`` of one in ``ref`` (circularly) replaced by it.
 
     Two vertices at nearly the same parameter would otherwise give the merged

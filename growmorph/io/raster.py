@@ -200,7 +200,7 @@ def filmstrip_png(morph, path, n: int = 7, size: float = 1.6, fill: str = "#3a7b
     import matplotlib.pyplot as plt
     from matplotlib.patches import Polygon as Patch
 
-    from ..geometry import _crossing_pairs
+    from ..geometry import crossing_pairs
     from ..tolerance import scale_of
 
     frames = morph.frames(n)
@@ -223,7 +223,7 @@ def filmstrip_png(morph, path, n: int = 7, size: float = 1.6, fill: str = "#3a7b
         if mark_crossings:  # within each ring
             for start, stop in rings:
                 r = f[start:stop]
-                pairs = _crossing_pairs(r, scale) if len(r) >= 4 else np.empty((0, 2), int)
+                pairs = crossing_pairs(r, scale) if len(r) >= 4 else np.empty((0, 2), int)
                 for e in np.unique(pairs):
                     s = r[[e, (e + 1) % len(r)]]
                     ax.plot(s[:, 0], s[:, 1], color="red", lw=1.5)

@@ -12,7 +12,7 @@ from ..certificate import first_crossing_time as _first_crossing_time
 from ..certificate import invalid_frames
 from ..geometry import crossing_frames, signed_area
 from ..morphs import PathMorph
-from ..tolerance import scale_of, tol
+from ..tolerance import TINY, scale_of, tol
 
 __all__ = [
     "area_curve",
@@ -78,7 +78,7 @@ def area_curve(morph, frames: int = 65) -> dict:
     areas = np.array([signed_area(r) for r in f])
     lo = min(abs(areas[0]), abs(areas[-1]))
     d = np.diff(areas)
-    mono = bool((d >= -1e-12 * lo).all() or (d <= 1e-12 * lo).all())
+    mono = bool((d >= -tol.area * lo).all() or (d <= tol.area * lo).all())
     return {"areas": areas, "min_area_ratio": float(areas.min() / lo) if lo else float("nan"),
             "monotonic": mono}
 
@@ -169,7 +169,7 @@ def growth_containment(morph, frames: int = 21) -> dict:
     ok = {"vanish": True, "grow": True}
     for k, (kind, poly) in enumerate(parts):
         d = np.diff(inside[:, k])
-        slack = 1e-9 * max(poly.area, 1e-300)
+        slack = tol.relative * max(poly.area, TINY)
         ok[kind] &= bool((d <= slack).all() if kind == "vanish" else (d >= -slack).all())
     return {"core_covered": float(min(covered)), "vanish_monotonic": ok["vanish"],
             "grow_monotonic": ok["grow"]}

@@ -7,7 +7,7 @@ import numpy as np
 
 from ..api import morph
 from ..errors import GrowmorphError
-from ..geometry import _crossing_pairs
+from ..geometry import crossing_pairs
 from ..io.atomic import write_bytes
 from ..tolerance import scale_of
 from .compare import _label
@@ -67,7 +67,7 @@ def filmstrip_grid(source, target, methods, path, moments=(0.0, 0.25, 0.5, 0.75,
             f = frames[c]
             ax.add_patch(Patch(f, closed=True, facecolor="#3a7bd5", edgecolor="#1d3d6b",
                                lw=0.5))
-            for e in np.unique(_crossing_pairs(f, scale)):
+            for e in np.unique(crossing_pairs(f, scale)):
                 seg = f[[e, (e + 1) % len(f)]]
                 ax.plot(seg[:, 0], seg[:, 1], color="red", lw=1.2)
         axes[r, 0].text(-0.08, 0.5, _label(name, opts), transform=axes[r, 0].transAxes,

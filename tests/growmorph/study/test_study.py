@@ -167,7 +167,7 @@ def test_first_crossing_time_is_never_later_than_sampling_finds(seed):
     if c.any():
         assert t is not None and t <= ts[np.flatnonzero(c)[0]] + 1e-12
     if t is not None:  # just after the reported time the outline does cross
-        assert len(growmorph.geometry._crossing_pairs(
+        assert len(growmorph.geometry.crossing_pairs(
             m.at(min(t + 1e-7, 1.0)), growmorph.tolerance.scale_of(m.frames(5).reshape(-1, 2))))\
             or growmorph.crossing_frames(m.frames(np.linspace(t, min(t + 1e-3, 1.0), 50)),
                                          inner_only=False).any()
