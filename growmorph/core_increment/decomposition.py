@@ -171,42 +171,19 @@ def decompose(source, target, core=None) -> Decomposition:
 
 
 def decompose_rings(a, b, core=None) -> Decomposition:
-    """:func:`decompose` for rings that are already normalised."""
+    """:func:`decompose` for rings that are already normalised.
+
+    The steps: one arrangement of both outlines; the pieces of the overlap
+    and the core among them; the parts (edge-connected faces of one shape);
+    each core edge labelled with the part on its other side; then each part's
+    contact with the core (a chain, a point, or all around it).
+    """
     arr = arrange(a, b)
-    span = arr.points.max(axis=0) - arr.points.min(axis=0)  # the noded vertices: both rings
-    scale = max(float(np.hypot(span[0], span[1])), TINY)
-    both = np.flatnonzero(arr.in_a & arr.in_b & (arr.area > tol.area * scale**2))
-    if len(both) == 0:
-        raise NoOverlapError(
-            "source and target do not overlap (their intersection has no area); "
-            "move the shapes so that their outlines cross"
-        )
-    both = both[np.argsort(-arr.area[both], kind="stable")]
+    both = _overlap_faces(arr)
     core_face = _choose_core(arr, both, core)
-    if len(arr.holes[core_face]):
-        raise UnsupportedShapeError("the core has a hole; this cannot happen for simple polygons")
-    cyc = arr.shells[core_face]
-    pts = arr.points[cyc]
-    low = int(np.lexsort((pts[:, 1], pts[:, 0]))[0])
-    cyc = np.concatenate([cyc[low:], cyc[:low]])
-
-    kinds, comps = [], []
-    for kind, mask in ((VANISH, arr.in_a), (GROW, arr.in_b)):
-        faces = set(np.flatnonzero(mask).tolist()) - {core_face}
-        for comp in _components(arr, faces):
-            kinds.append(kind)
-            comps.append(comp)
-    label_of = {}
-    for idx in range(len(comps) - 1, -1, -1):  # vanishing parts win (they come first)
-        for f in comps[idx]:
-            label_of[f] = idx
-
-    n = len(cyc)
-    ids = cyc.tolist()
-    owner = arr.owner
-    labels = np.array([label_of.get(owner.get((v, u)), -1)
-                       for u, v in zip(ids, ids[1:] + ids[:1])])
-
+    cyc = _core_cycle(arr, core_face)
+    kinds, comps = _parts_by_kind(arr, core_face)
+    labels = _core_edge_labels(arr, cyc, comps)
     if labels[0] >= 0 and (labels == labels[0]).all():  # one shape inside the other
         if len(comps) > 1:
             raise UnsupportedShapeError(
@@ -215,14 +192,70 @@ def decompose_rings(a, b, core=None) -> Decomposition:
             )
         part, core_ring = _cut_part(arr, comps[0], cyc, kinds[0])
         return Decomposition(a, b, core_ring, (part,), arr.area[both])
+    parts = _contact_parts(arr, cyc, kinds, comps, _label_runs(labels))
+    return Decomposition(a, b, arr.points[cyc], parts, arr.area[both])
 
-    runs = defaultdict(list)  # label -> [(start, edges)]
+
+def _overlap_faces(arr: Arrangement):
+    """Faces in both shapes with an area, largest first; NoOverlapError if none."""
+    span = arr.points.max(axis=0) - arr.points.min(axis=0)  # the noded vertices: both rings
+    scale = max(float(np.hypot(span[0], span[1])), TINY)
+    both = np.flatnonzero(arr.in_a & arr.in_b & (arr.area > tol.area * scale**2))
+    if len(both) == 0:
+        raise NoOverlapError(
+            "source and target do not overlap (their intersection has no area); "
+            "move the shapes so that their outlines cross"
+        )
+    return both[np.argsort(-arr.area[both], kind="stable")]
+
+
+def _core_cycle(arr: Arrangement, core_face):
+    """The core's vertex ids, counter-clockwise from the lowest-x (then lowest-y) one."""
+    if len(arr.holes[core_face]):
+        raise UnsupportedShapeError("the core has a hole; this cannot happen for simple polygons")
+    cyc = arr.shells[core_face]
+    pts = arr.points[cyc]
+    low = int(np.lexsort((pts[:, 1], pts[:, 0]))[0])
+    return np.concatenate([cyc[low:], cyc[:low]])
+
+
+def _parts_by_kind(arr: Arrangement, core_face):
+    """(kinds, face sets): vanishing parts first, then growing ones."""
+    kinds, comps = [], []
+    for kind, mask in ((VANISH, arr.in_a), (GROW, arr.in_b)):
+        faces = set(np.flatnonzero(mask).tolist()) - {core_face}
+        for comp in _components(arr, faces):
+            kinds.append(kind)
+            comps.append(comp)
+    return kinds, comps
+
+
+def _core_edge_labels(arr: Arrangement, cyc, comps):
+    """For each core edge, the index of the part on its other side (-1: outside both)."""
+    label_of = {}
+    for idx in range(len(comps) - 1, -1, -1):  # vanishing parts win (they come first)
+        for f in comps[idx]:
+            label_of[f] = idx
+    ids = cyc.tolist()
+    return np.array([label_of.get(arr.owner.get((v, u)), -1)
+                     for u, v in zip(ids, ids[1:] + ids[:1])])
+
+
+def _label_runs(labels):
+    """part label -> [(first core edge, edges)] of the runs of equal labels along the core."""
+    n = len(labels)
+    runs = defaultdict(list)
     change = np.flatnonzero(labels != np.concatenate([labels[-1:], labels[:-1]]))
     for k, s in enumerate(change):
         e = change[(k + 1) % len(change)]
         if labels[s] >= 0:
             runs[int(labels[s])].append((int(s), int((e - s) % n) or n))
+    return runs
 
+
+def _contact_parts(arr: Arrangement, cyc, kinds, comps, runs):
+    """The parts with their chains, in splice order along the core (ids = positions)."""
+    n = len(cyc)
     core_pts = arr.points[cyc]
     areas = arr.area.tolist()
     items = []
@@ -245,9 +278,8 @@ def decompose_rings(a, b, core=None) -> Decomposition:
         items.append((key, kinds[idx], arr.points[c0_ids], arr.points[c1_ids],
                       (start, start + edges), contact, area))
     items.sort(key=lambda it: it[0])
-    parts = tuple(Part(i, kind, c0, c1, span, contact, area)
-                  for i, (_, kind, c0, c1, span, contact, area) in enumerate(items))
-    return Decomposition(a, b, core_pts, parts, arr.area[both])
+    return tuple(Part(i, kind, c0, c1, span, contact, area)
+                 for i, (_, kind, c0, c1, span, contact, area) in enumerate(items))
 
 
 def _choose_core(arr: Arrangement, both, core):
