@@ -57,6 +57,8 @@ __all__ = ["DEFAULT_SPACING", "geodesic"]
 
 #: Default C1 densification: no C1 edge longer than this share of the part's size.
 DEFAULT_SPACING = 1 / 24
+#: Up to this many reflex vertices, shortest paths relax densely in numpy.
+_DENSE_NODES = 64
 #: Bisection steps for the C1 point where the feet pass over a C0 vertex.
 _BISECTIONS = 18
 _TWO_PI = 2.0 * np.pi
@@ -250,18 +252,13 @@ class _Field:
         wn = (region.wedge_out[nodes], region.wedge_in[nodes])
         d0, self.node_foot, self.node_sigma = source.direct(pts, wn)
         r = len(nodes)
-        graph = np.zeros((r + 1, r + 1))
-        graph[0, 1:] = np.where(np.isfinite(d0), np.maximum(d0, TINY), 0.0)
+        w = np.full((r, r), np.inf)  # visible node pairs: their distance
         if r > 1:
             i, j = np.triu_indices(r, 1)
             vis = region.visible(pts[i], pts[j], (wn[0][i], wn[1][i]), (wn[0][j], wn[1][j]))
             i, j = i[vis], j[vis]
-            w = np.maximum(np.hypot(*(pts[i] - pts[j]).T), TINY)
-            graph[i + 1, j + 1] = w
-            graph[j + 1, i + 1] = w
-        dist, pred = dijkstra(graph, directed=True, indices=0, return_predecessors=True)
-        self.dist = dist[1:]
-        self.pred = pred[1:] - 1  # -1: straight from C0
+            w[i, j] = w[j, i] = np.hypot(*(pts[i] - pts[j]).T)
+        self.dist, self.pred = _shortest(d0, w)
         self.pts = pts
         # the first node of each node's path (the one that sees C0)
         root = np.arange(r)
@@ -325,6 +322,35 @@ class _Field:
         pts = np.vstack([foot[None], self.pts[nodes], x[None]])
         last = self.dist[nodes[-1]] + float(np.hypot(*(x - self.pts[nodes[-1]])))
         return pts, np.concatenate([[0.0], self.dist[nodes], [last]])
+
+
+def _shortest(d0, w):
+    """Shortest distances from a super-source to every node, and predecessors.
+
+    ``d0`` (r,) are the source's edges (inf: none), ``w`` (r, r) the node
+    edges. Small graphs (the reflex vertices of one part: a few dozen) relax
+    densely in numpy, Bellman-Ford style; larger ones go to
+    ``scipy.sparse.csgraph.dijkstra``. Predecessor -1 means straight from C0.
+    """
+    r = len(d0)
+    if r > _DENSE_NODES:
+        graph = np.zeros((r + 1, r + 1))
+        graph[0, 1:] = np.where(np.isfinite(d0), np.maximum(d0, TINY), 0.0)
+        graph[1:, 1:] = np.where(np.isfinite(w), np.maximum(w, TINY), 0.0)
+        dist, pred = dijkstra(graph, directed=True, indices=0, return_predecessors=True)
+        return dist[1:], np.where(pred[1:] > 0, pred[1:] - 1, -1)
+    dist = np.asarray(d0, np.float64).copy()
+    pred = np.full(r, -1)
+    for _ in range(r):
+        via = dist[:, None] + w  # via[k, j]: to j through k
+        k = np.argmin(via, axis=0)
+        best = via[k, np.arange(r)]
+        better = best < dist
+        if not better.any():
+            break
+        dist = np.where(better, best, dist)
+        pred = np.where(better, k, pred)
+    return dist, pred
 
 
 def _densify(chain, spacing):
