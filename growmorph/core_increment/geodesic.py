@@ -661,7 +661,6 @@ def _share_knots(paths, radii, scale):
     pts = np.concatenate(paths)
     rad = np.concatenate(radii)
     owner = np.repeat(np.arange(len(paths)), lens)
-    first = np.concatenate([[0], np.cumsum(lens)[:-1]])
     j = np.flatnonzero(owner[:-1] == owner[1:])  # segment j joins knots j and j + 1
     d = pts[j + 1] - pts[j]
     length = np.hypot(d[:, 0], d[:, 1])
@@ -681,35 +680,37 @@ def _share_knots(paths, radii, scale):
     shared = size[group] > 1
     if not shared.any():
         return paths, radii
-    extra = {}  # path -> [(radius, point)] to insert
+    # the knots of each motion (starts and ends of its segments), by radius
     order = np.argsort(group[shared], kind="stable")
     js, gs = j[shared][order], group[shared][order]
-    cuts = np.flatnonzero(np.diff(gs)) + 1
-    for members in np.split(js, cuts):
-        # the knots of this motion, by radius
-        kr = np.concatenate([rad[members], rad[members + 1]])
-        kp = np.concatenate([pts[members], pts[members + 1]])
-        o = np.argsort(kr, kind="stable")
-        kr, kp = kr[o], kp[o]
-        keep = np.concatenate([[True], np.diff(kr) > 0])
-        kr, kp = kr[keep], kp[keep]
-        lo = np.searchsorted(kr, rad[members], side="right")
-        hi = np.searchsorted(kr, rad[members + 1], side="left")
-        for m, a0, a1 in zip(members, lo, hi):
-            if a1 > a0:
-                extra.setdefault(int(owner[m]), []).append((int(m), kr[a0:a1], kp[a0:a1]))
-    for i, adds in extra.items():
-        base = first[i]
-        pieces_p, pieces_r, last = [], [], base
-        for m, kr, kp in sorted(adds, key=lambda e: e[0]):
-            pieces_p += [pts[last:m + 1], kp]
-            pieces_r += [rad[last:m + 1], kr]
-            last = m + 1
-        pieces_p.append(pts[last:base + lens[i]])
-        pieces_r.append(rad[last:base + lens[i]])
-        paths[i] = np.concatenate(pieces_p)
-        radii[i] = np.concatenate(pieces_r)
-    return paths, radii
+    big = 4.0 * max(float(np.abs(rad).max()), 1.0) + 1.0  # keeps the groups apart
+    kg = np.concatenate([gs, gs])
+    kr = np.concatenate([rad[js], rad[js + 1]])
+    kp = np.concatenate([pts[js], pts[js + 1]])
+    key = kg * big + kr
+    o = np.argsort(key, kind="stable")
+    key, kr, kp = key[o], kr[o], kp[o]
+    keep = np.concatenate([[True], np.diff(key) > 0])
+    key, kr, kp = key[keep], kr[keep], kp[keep]
+    # each segment takes its motion's knots strictly inside its radius range
+    lo = np.searchsorted(key, gs * big + rad[js], side="right")
+    hi = np.searchsorted(key, gs * big + rad[js + 1], side="left")
+    counts = np.maximum(hi - lo, 0)
+    if not counts.any():
+        return paths, radii
+    total = int(counts.sum())
+    take = np.repeat(lo, counts) + np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts)
+    after = np.repeat(js, counts)  # the inserted knot follows knot ``after``
+    n_knots = len(rad)
+    anchor = np.concatenate([np.arange(n_knots), after])
+    inserted = np.concatenate([np.zeros(n_knots), np.ones(total)])
+    all_r = np.concatenate([rad, kr[take]])
+    o = np.lexsort((all_r, inserted, anchor))
+    all_p = np.concatenate([pts, kp[take]])[o]
+    all_r = all_r[o]
+    all_owner = np.concatenate([owner, owner[after]])[o]
+    cuts = np.flatnonzero(np.diff(all_owner)) + 1
+    return list(np.split(all_p, cuts)), list(np.split(all_r, cuts))
 
 
 def _pad(paths, radii, closed) -> GrowthPaths:
