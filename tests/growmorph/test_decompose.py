@@ -124,3 +124,12 @@ def test_part_ids_follow_the_core_ring():
     starts = [p.span[0] for p in dec.parts]
     assert starts == sorted(starts)
     assert [p.id for p in dec.parts] == list(range(len(dec.parts)))
+
+
+def test_the_default_core_is_the_largest_piece_of_the_overlap():
+    u = [[0, 0], [3, 0], [3, 3], [2, 3], [2, 1], [1, 1], [1, 3], [0, 3]]  # a U
+    bar = [[-1, 2], [4, 2], [4, 2.6], [-1, 2.5]]  # the left arm's overlap is a bit smaller
+    dec = decompose(u, bar)
+    assert list(dec.candidates) == sorted(dec.candidates, reverse=True)
+    assert Polygon(dec.core).area == pytest.approx(dec.candidates[0])
+    assert Polygon(dec.core).centroid.x > 2  # the right arm's

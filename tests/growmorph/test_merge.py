@@ -46,3 +46,19 @@ def test_two_point_contacts_at_one_vertex_keep_their_order():
     assert abs(Polygon(f).area - area) < 1e-12
     order = [tuple(p) for p in f]
     assert order.index((2.0, 0.6)) < order.index((1.6, 2.0))
+
+
+def test_timing_spans_the_part_not_each_path():
+    import growmorph
+
+    # a part whose paths differ in length: with either timing the longest one
+    # takes the whole interval and the shorter ones settle before it
+    a = [[0, 0], [4, 0], [4, 1], [0, 1]]
+    b = [[1, 0.5], [3, 0.5], [3, 4], [2, 5], [1, 4]]
+    for timing in ("steps", "arc"):
+        m = growmorph.morph(a, b, method="perimeter", timing=timing, schedule="sequential")
+        vp = m.paths
+        ends = vp.times[np.arange(len(vp)), vp.counts - 1]
+        moving = np.any(vp.points != vp.points[:, :1], axis=(1, 2))
+        grow_ends = ends[moving & (vp.times[:, 0] >= 0.5 - 1e-12)]
+        assert grow_ends.max() == 1.0 and grow_ends.min() < 0.99, timing

@@ -398,3 +398,11 @@ def test_fill_rules_agree_with_shapely(rects):
 
         nonzero = read_geometry(svg(f'<path d="{d}"/>'))
         assert nonzero.symmetric_difference(union_all(boxes)).area < 1e-9
+
+
+def test_svg_text_over_the_size_limit_is_refused(monkeypatch):
+    # the file-size check is tested above; text never goes through it
+    text = svg('<rect width="1" height="1"/>')
+    monkeypatch.setattr(svg_in, "MAX_BYTES", 10)
+    with pytest.raises(SvgError, match="the SVG is .* bytes; the limit is 10"):
+        read_shape(text)

@@ -181,3 +181,21 @@ def test_the_built_in_examples_are_a_study_too():
     table = compare(pairs, ["geodesic", "perimeter"], frames=11, metrics=["crossings"])
     assert len(table) == 6 and set(table.column("status")) == {"ok"}
     assert all(r["crossing_frames"] == 0 for r in table.rows if r["method"] == "geodesic")
+
+
+def test_metrics_see_what_they_measure():
+    sq = square()
+    # endpoint error: a morph that ends elsewhere is off
+    off = PathMorph(sq, sq, VertexPaths(np.tile([0.0, 1.0], (4, 1)),
+                                        np.stack([sq, sq + [0.5, 0.0]], axis=1)), "linear")
+    assert M.endpoint_error(off) > 0.1
+    # crossing share counts inner frames only: a bow tie at t = 0 alone is not counted
+    bow = np.array([[0, 0], [2, 2], [2, 0], [0, 2]], float)
+    times = np.tile([0.0, 0.01, 1.0], (4, 1))
+    pts = np.stack([bow, sq, sq], axis=1)
+    first_only = PathMorph(bow, sq, VertexPaths(times, pts), "linear")
+    assert M.crossing_share(first_only, 11) == (0, 0.0)
+    # an area curve that grows and shrinks again is not monotonic
+    times = np.tile([0.0, 0.5, 1.0], (4, 1))
+    bulge = PathMorph(sq, sq, VertexPaths(times, np.stack([sq, 2 * sq, sq], axis=1)), "linear")
+    assert not M.area_curve(bulge, 11)["monotonic"]
