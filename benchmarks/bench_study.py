@@ -7,7 +7,7 @@ break; the exact first-crossing time of a 500-vertex morph well under 1 s.
 Usage: ``python benchmarks/bench_study.py [PAIRS.json]``
 """
 
-import sys
+import argparse
 import time
 from pathlib import Path
 
@@ -48,4 +48,6 @@ def main(pairs_file=DEFAULT_PAIRS):
 
 
 if __name__ == "__main__":
-    main(*sys.argv[1:])
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("pairs", nargs="?", default=str(DEFAULT_PAIRS), help="a pairs JSON file")
+    main(ap.parse_args().pairs)
