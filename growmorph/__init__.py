@@ -17,6 +17,7 @@ from .errors import (
     NoOverlapError,
     SvgError,
     UnsupportedShapeError,
+    WriteError,
 )
 from .geometry import as_ring, crossing_frames, proper_crossings, resample
 from .io import svg_out as _svg_out  # noqa: F401, E402  (draws morphs in Jupyter)
@@ -40,6 +41,7 @@ __all__ = [
     "UnsupportedShapeError",
     "Validity",
     "VertexPaths",
+    "WriteError",
     "__version__",
     "as_ring",
     "core_increment",

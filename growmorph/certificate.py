@@ -35,8 +35,8 @@ from typing import NamedTuple
 import numpy as np
 import shapely
 
-from .geometry import box_pairs
-from .tolerance import scale_of, tol
+from .geometry import box_pairs, crossing_frames
+from .tolerance import TINY, scale_of, tol
 
 #: Time slabs of the broad phase (more: smaller boxes, more of them).
 _SLABS = 4
@@ -348,15 +348,28 @@ def invalid_frames(frames) -> np.ndarray:
 def validity(morph, frames: int = 201) -> Validity:
     """The validity certificate of a vertex-path morph (see the module notes).
 
+    Certified means: the first and last frames are the input shapes (the
+    area of the symmetric difference at most ``tol.relative`` of theirs), no
+    proper crossing at any t, and every sampled inner frame valid for GEOS.
+    Crossings are found exactly for linear paths between knots; with
+    ``interpolation="cubic"`` they are searched on ``4 * frames`` samples
+    instead (the exact search assumes straight motion between knots).
+
     Parameters
     ----------
     morph : PathMorph
+        One ring (``morph.rings``); several rings are not supported yet.
     frames : int
-        Sampled frames for touching and spikes (crossings are found exactly).
+        Sampled frames for touching and spikes.
 
     Returns
     -------
     Validity
+
+    Raises
+    ------
+    UnsupportedShapeError
+        A morph of several rings, or one that is not made of vertex paths.
 
     Examples
     --------
@@ -366,7 +379,24 @@ def validity(morph, frames: int = 201) -> Validity:
     >>> growmorph.validity(m).certified
     True
     """
-    t_cross = first_crossing_time(morph)
+    from .errors import UnsupportedShapeError
+
+    if not hasattr(morph, "paths"):
+        raise UnsupportedShapeError(
+            f"validity: {type(morph).__name__} is not made of vertex paths; "
+            "the certificate takes vertex-path morphs (every method but edge-angle)")
+    if len(morph.rings) > 1:
+        raise UnsupportedShapeError(
+            f"validity: the morph has {len(morph.rings)} rings; the certificate takes one")
+    off = _endpoint_mismatch(morph)
+    if off is not None:
+        return Validity(False, off, None, f"the frame at t = {off:g} is not the input shape")
+    if getattr(morph, "interpolation", "linear") == "cubic":
+        ts = np.linspace(0.0, 1.0, 4 * frames)
+        hit = np.flatnonzero(crossing_frames(morph.frames(ts), inner_only=False))
+        t_cross = float(ts[hit[0]]) if len(hit) else None
+    else:
+        t_cross = first_crossing_time(morph)
     ts = np.linspace(0.0, 1.0, frames)[1:-1]
     if t_cross is not None:
         ts = ts[ts < t_cross]
@@ -386,3 +416,20 @@ def validity(morph, frames: int = 201) -> Validity:
     if t_bad is not None:
         return Validity(False, t_bad, t_cross, reason)
     return Validity(True, None, None, "")
+
+
+def _endpoint_mismatch(morph):
+    """0.0 or 1.0 where the frame's region is not the input shape's, else None."""
+    import shapely
+    from shapely.geometry import Polygon
+
+    for t, shape in ((0.0, morph.source), (1.0, morph.target)):
+        ring = np.asarray(morph.at(t))
+        ring = ring[np.any(ring != np.roll(ring, 1, axis=0), axis=1)]
+        want = shapely.make_valid(Polygon(np.asarray(shape, float)))
+        if len(ring) < 3:
+            return t
+        got = shapely.make_valid(Polygon(ring))  # what a frame fills (spikes drop out)
+        if got.symmetric_difference(want).area > tol.relative * max(want.area, TINY):
+            return t
+    return None

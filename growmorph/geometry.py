@@ -58,16 +58,22 @@ def as_ring(shape, name: str = "shape") -> np.ndarray:
     ------
     InvalidShapeError
         Checked in this order: type, ndim, shape, finite values, at least
-        three distinct vertices, non-zero area, simple outline.
+        three distinct vertices, not all on one line, simple outline (a bow
+        tie is reported at its crossing), non-zero area.
     UnsupportedShapeError
-        A polygon with holes.
+        A polygon with holes, or several pieces (a MultiPolygon of one piece
+        is that polygon).
 
     Examples
     --------
     >>> as_ring([[0, 0], [0, 1], [1, 0]]).tolist()   # clockwise in, ccw out
     [[1.0, 0.0], [0.0, 1.0], [0.0, 0.0]]
     """
+    if isinstance(shape, MultiPolygon) and len(shape.geoms) == 1:
+        shape = shape.geoms[0]  # one piece is a plain polygon
     if isinstance(shape, shapely.Geometry):
+        if shape.is_empty:
+            raise InvalidShapeError(f"{name}: the {shape.geom_type.lower()} is empty")
         pieces = len(shape.geoms) if isinstance(shape, MultiPolygon) else 1
         holes = (sum(len(p.interiors) for p in shape.geoms) if isinstance(shape, MultiPolygon)
                  else len(shape.interiors) if isinstance(shape, Polygon) else 0)
@@ -112,7 +118,8 @@ def as_ring(shape, name: str = "shape") -> np.ndarray:
     span = pts.max(axis=0) - pts.min(axis=0)
     size2 = float(span @ span)
     centred = pts - pts.mean(axis=0)
-    flat = np.linalg.svd(centred, compute_uv=False)[-1] ** 2 <= tol.area * size2 * len(pts)
+    # all vertices within tol.length of one line (a bow tie is not: it crosses)
+    flat = np.linalg.svd(centred, compute_uv=False)[-1] <= tol.length * np.sqrt(size2 * len(pts))
     if flat:  # every vertex on one line
         raise InvalidShapeError(f"{name}: the polygon has zero area (all vertices on a line)")
     poly = Polygon(pts)

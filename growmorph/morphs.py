@@ -36,7 +36,7 @@ class Morph:
         For 2D the vertex order of the one ring, ``arange(M)``; for meshes a
         face array.
     clamp : bool
-        Whether ``t`` outside [0, 1] is clamped (growth methods do).
+        Whether ``t`` outside [0, 1] is clamped (every method here does).
     """
 
     clamp = True

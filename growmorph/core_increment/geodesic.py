@@ -354,9 +354,15 @@ def _shortest(d0, w):
 
 
 def _densify(chain, spacing):
-    """The open polyline with every edge split into pieces no longer than ``spacing``."""
+    """The open polyline with every edge split into pieces no longer than ``spacing``.
+
+    A chain of one edge is split in two at least: a part needs a moving
+    vertex, or it would never appear (or vanish).
+    """
     d = np.diff(chain, axis=0)
     pieces = np.maximum(1, np.ceil(np.hypot(d[:, 0], d[:, 1]) / spacing).astype(np.int64))
+    if len(d) == 1:
+        pieces = np.maximum(pieces, 2)
     start = np.repeat(np.arange(len(d)), pieces)
     frac = (np.arange(pieces.sum()) - np.repeat(np.cumsum(pieces) - pieces, pieces))
     frac = frac / np.repeat(pieces, pieces)
@@ -434,8 +440,12 @@ def geodesic(c1, c0, closed: bool = False, spacing: float | None = None,
     agrees = _chain_agrees(region, dense)
     wx = _chain_wedges(region, dense, closed, agrees)
     dist, via, foot, sigma = field.query(moving, wx)
-    if not np.all(np.isfinite(dist)):  # a point the source cannot reach: should not happen
-        dist = np.where(np.isfinite(dist), dist, 0.0)
+    lost = ~np.isfinite(dist)
+    if lost.any():  # no C0 point visible (rounding at a degenerate contact): the nearest one
+        d2 = (moving[lost][:, None] - source.pts[None]) ** 2
+        foot[lost] = source.pts[np.argmin(d2.sum(axis=2), axis=1)]
+        sigma[lost] = source.sigma[np.argmin(d2.sum(axis=2), axis=1)]
+        via[lost] = -1
     # most paths are straight from C0: build those in one go
     straight = np.stack([foot, moving], axis=1)
     lengths = np.hypot(*(moving - foot).T)
@@ -621,8 +631,6 @@ def _resolve_riders(entries, source: _Source, closed):
             continue
         h = min(cand)[1]
         paths[i], radii[i] = _ride_along(paths, radii, h, start, joined)
-    # riders must sit next to the path they ride: move each run's riders to
-    # the side of their holder (a run splits at most once, by foot position)
     return [(paths[i], radii[i]) for i in range(n)]
 
 

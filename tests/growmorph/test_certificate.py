@@ -7,7 +7,7 @@ import growmorph
 from growmorph import PathMorph, VertexPaths, invalid_frames, validity
 from growmorph.certificate import first_crossing_time
 
-from ..conftest import square, star
+from ..conftest import region_error, square, star
 
 
 def straight(a, b):
@@ -127,3 +127,50 @@ def test_a_crossing_reports_its_time_twice_and_no_frame_reason():
     end[2] = [-1.0, 0.5]
     v = validity(straight(sq, end), frames=5)  # no sampled inner frame is invalid before 1/2
     assert v == (False, pytest.approx(0.5), pytest.approx(0.5), "crossing")
+
+
+def test_a_part_with_one_short_free_edge_still_appears():
+    # the free chain of the thin notch part is one edge shorter than the sampling
+    src = [[0, 0], [2, 0], [2, 2], [0, 2]]
+    tgt = [[-1, -1], [3, -1], [3, 3], [1.02, 3], [1, 1], [0.98, 3], [-1, 3]]
+    for a, b in ((src, tgt), (tgt, src)):
+        for method in ("auto", "geodesic"):
+            m = growmorph.morph(a, b, method=method)
+            assert region_error(m.at(0), a) < 1e-9 and region_error(m.at(1), b) < 1e-9
+            assert m.meta["certified"]
+
+
+def test_wrong_endpoints_are_not_certified():
+    sq = square(0, 0, 1)
+    off = straight(sq, sq + [0.5, 0.0])
+    off.target = sq  # claims to end where it does not
+    v = validity(off)
+    assert not v.certified and v.first_invalid_t == 1.0 and "not the input" in v.reason
+
+
+def test_cubic_morphs_are_checked_on_their_own_curves():
+    rng = np.random.default_rng(5)
+    for _ in range(10):
+        a = star(6, 0.5, 1.0) + rng.normal(0, 0.05, (12, 2))
+        b = square(-0.6, -0.6, 1.2)
+        m = growmorph.morph(a, b, method="perimeter", interpolation="cubic")
+        v = validity(m)
+        ts = np.linspace(0, 1, 2001)
+        hit = np.flatnonzero(growmorph.crossing_frames(m.frames(ts), inner_only=False))
+        if len(hit):
+            assert not v.certified and v.first_invalid_t <= ts[hit[0]] + 0.01
+
+
+def test_what_the_certificate_cannot_take_is_refused():
+    from growmorph import UnsupportedShapeError
+
+    ea = growmorph.morph(square(), square(1, 1), method="edge-angle")
+    with pytest.raises(UnsupportedShapeError, match="vertex paths"):
+        validity(ea)
+    from shapely.geometry import Polygon as P
+
+    holed = P(square(s=4), [square(1, 1, 1)[::-1]])
+    two = growmorph.morph(holed, P(square(0.5, 0.5, 4), [square(1.5, 1.5, 1)[::-1]]),
+                          method="linear")
+    with pytest.raises(UnsupportedShapeError, match="rings"):
+        validity(two)

@@ -88,3 +88,12 @@ def test_holes_and_pieces_are_unsupported_with_the_way_out():
     two = MultiPolygon([Polygon(square()), Polygon(square(5, 5))])
     with pytest.raises(UnsupportedShapeError, match=r"2 piece\(s\) and 0 hole.*method='linear'"):
         as_ring(two, "source")
+
+
+def test_thin_shapes_are_fine_and_one_piece_is_a_polygon():
+    from shapely.geometry import MultiPolygon
+
+    assert len(as_ring([[0, 0], [1, 0], [1, 1e-6], [0, 1e-6]])) == 4
+    assert len(as_ring(MultiPolygon([Polygon([[0, 0], [1, 0], [1, 1]])]))) == 3
+    with pytest.raises(InvalidShapeError, match="multipolygon is empty"):
+        as_ring(MultiPolygon())
