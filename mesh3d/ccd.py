@@ -30,6 +30,17 @@ The earliest contact is then found in three steps (:mod:`mesh3d.ccd_poly`):
    near-miss tolerance plus the distance the primitives can move within the
    root's uncertainty.
 
+Speed: queries go in blocks of :data:`CHUNK`, each on coordinate planes
+(contiguous (K,) arrays per coordinate, no (K, 3) temporaries). After the
+rejects, the usual rows (every monotone piece of ``f`` either clear of
+``[-eps, eps]`` or crossing it with ``|f| > eps`` at both ends) take the fast
+path: piece by piece in time order, only on the rows still without a contact,
+one Newton root (:func:`mesh3d.ccd_poly.newton_band`, its band's ends checked
+as in step 2) and one distance test at the band's middle. The other rows (an
+end of a piece within ``eps``, a band the check does not confirm, a band too
+wide for one test) are gathered from all blocks and take the careful path
+above, so the answer is the same either way (the tests compare them).
+
 Where ``|f| <= eps`` holds on a long interval (the cubic is identically zero
 up to rounding: coplanar motion, edges staying parallel, no motion) the root
 can be anywhere in it, and the test reduces to the 2D problem in the common
@@ -65,10 +76,12 @@ import numpy as np
 from mesh3d.ccd_geom import (
     point_triangle_distance,
     point_triangle_within,
+    point_triangle_within_planes,
     segment_segment_distance,
     segment_segment_within,
+    segment_segment_within_planes,
 )
-from mesh3d.ccd_poly import UNIT, bands, bernstein, rejects
+from mesh3d.ccd_poly import UNIT, bands, bernstein, monotone_pieces, newton_band, rejects_planes
 from mesh3d.errors import InvalidMeshError
 
 __all__ = [
@@ -95,6 +108,8 @@ NEAR = 1e-9
 KEPS = 16.0
 
 _TINY = float(np.finfo(np.float64).tiny)
+#: Queries are solved in blocks of this many (see :func:`_solve`).
+CHUNK = 8192
 #: first_contact cuts [0, 1] into at most this many time slabs.
 MAX_SLABS = 16
 
@@ -171,81 +186,138 @@ def collision_cubic(u0, du, v0, dv, w0, dw):
 
 
 def _setup(kind, arr):
-    """Relative positions X0 (K, 4, 3), motions D (K, 4, 3), cubic, eps, S, V.
+    """Relative positions X0 (K, 4, 3), motions D (K, 4, 3), cubic (K, 4), eps, S, V.
 
     ``arr`` is (8, K, 3) in the argument order (point or edge ends at t = 0
     and t = 1); positions are taken relative to the first triangle vertex
-    (first edge end) at t = 0.
+    (first edge end) at t = 0. See :func:`_planes`.
     """
-    x0, x1 = arr[0::2], arr[1::2]  # (4, K, 3) each
+    XT, DT, cub, eps, S, V, _ = _planes(kind, arr)
+    return XT.transpose(2, 0, 1), DT.transpose(2, 0, 1), cub.T, eps, S, V
+
+
+def _planes(kind, arr):
+    """The query on coordinate planes: XT, DT (4, 3, K), the cubic (4, K), eps, S, V, delta.
+
+    ``XT[j, i]`` is coordinate ``i`` of point ``j`` at ``t = 0`` relative to
+    the origin (the triangle's first vertex, the first edge's first end, at
+    ``t = 0``), ``DT[j, i]`` its motion over [0, 1]; ``cub[k]`` multiplies
+    ``t**k``. Contiguous (K,) planes throughout: no (K, 3) temporaries.
+    """
+    A = arr.transpose(0, 2, 1)  # (8, 3, K) view
+    x0, x1 = A[0::2], A[1::2]
     org = x0[1] if kind == _PT else x0[0]
-    Xc = x0 - org[None]
-    Dc = x1 - x0
-    nX, nD, nE = _norm(Xc), _norm(Dc), _norm(Xc + Dc)  # (4, K)
+    XT = x0 - org[None]
+    DT = x1 - x0
+    XE = x1 - org[None]
+
+    def norms(Z):
+        q = Z[:, 0] * Z[:, 0]
+        q += Z[:, 1] * Z[:, 1]
+        q += Z[:, 2] * Z[:, 2]
+        return np.sqrt(q, out=q)
+
+    nX, nD, nE = norms(XT), norms(DT), norms(XE)  # (4, K)
     S = np.maximum(np.maximum(nX.max(axis=0), nE.max(axis=0)), _TINY)
     if kind == _PT:
         V = nD[0] + nD[1:].max(axis=0)
     else:
         V = nD[:2].max(axis=0) + nD[2:].max(axis=0)
-    cub, eps = _cubic(kind, Xc, Dc, nX, nD)
-    return Xc.transpose(1, 0, 2), Dc.transpose(1, 0, 2), cub, eps, S, V
+    cub, eps = _cubic(kind, XT, DT, nX, nD)
+    delta = nX.max(axis=0)
+    delta += nD.max(axis=0)
+    delta += S
+    delta *= 64.0 * UNIT
+    delta += NEAR * S
+    return XT, DT, cub, eps, S, V, delta
 
 
 def _cubic_rows(XT, DT, nX, nD, iu, iv, iw):
-    """The cubic and its bound from component-major (4, 3, R) positions and motions.
+    """The cubic (4, R) and its bound from component-major (4, 3, R) positions and motions.
 
     ``iu, iv, iw`` are (start, end) point indices of the vectors u, v, w.
     """
     def vec(i):
-        return (XT[i[1]] - XT[i[0]], DT[i[1]] - DT[i[0]],
-                nX[i[1]] + nX[i[0]] + nD[i[1]] + nD[i[0]])
+        m = nX[i[1]] + nX[i[0]]
+        m += nD[i[1]]
+        m += nD[i[0]]
+        return XT[i[1]] - XT[i[0]], DT[i[1]] - DT[i[0]], m
 
     (ux, uy, uz), (dux, duy, duz), mu = vec(iu)
     (vx, vy, vz), (dvx, dvy, dvz), mv = vec(iv)
-    (wx, wy, wz), (dwx, dwy, dwz), mw = vec(iw)
-    n0 = (uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx)
-    n1 = (uy * dvz - uz * dvy + duy * vz - duz * vy, uz * dvx - ux * dvz + duz * vx - dux * vz,
-          ux * dvy - uy * dvx + dux * vy - duy * vx)
-    n2 = (duy * dvz - duz * dvy, duz * dvx - dux * dvz, dux * dvy - duy * dvx)
-    w, dw = (wx, wy, wz), (dwx, dwy, dwz)
+    w, dw, mw = vec(iw)
 
-    def dot(a, b):
-        return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+    def cross(ay, az, by, bz):
+        r = ay * bz
+        r -= az * by
+        return r
 
-    cub = np.stack([dot(n0, w), dot(n1, w) + dot(n0, dw), dot(n2, w) + dot(n1, dw), dot(n2, dw)],
-                   axis=1)
-    return cub, KEPS * UNIT * mu * mv * mw + _TINY
+    n0 = (cross(uy, uz, vy, vz), cross(uz, ux, vz, vx), cross(ux, uy, vx, vy))
+    n1 = []
+    for (ay, az, by, bz, cy, cz, ey, ez) in ((uy, uz, dvy, dvz, duy, duz, vy, vz),
+                                           (uz, ux, dvz, dvx, duz, dux, vz, vx),
+                                           (ux, uy, dvx, dvy, dux, duy, vx, vy)):
+        r = cross(ay, az, by, bz)
+        r += cross(cy, cz, ey, ez)
+        n1.append(r)
+    n2 = (cross(duy, duz, dvy, dvz), cross(duz, dux, dvz, dvx), cross(dux, duy, dvx, dvy))
+
+    cub = np.empty((4,) + ux.shape)
+
+    def dot(out, a, b):
+        np.multiply(a[0], b[0], out=out)
+        out += a[1] * b[1]
+        out += a[2] * b[2]
+        return out
+
+    dot(cub[0], n0, w)
+    dot(cub[1], n1, w)
+    cub[1] += dot(cub[3], n0, dw)
+    dot(cub[2], n2, w)
+    cub[2] += dot(cub[3], n1, dw)
+    dot(cub[3], n2, dw)
+    mu *= mv
+    mu *= mw
+    mu *= KEPS * UNIT
+    mu += _TINY
+    return cub, mu
 
 
-def _cubic(kind, Xc, Dc, nX, nD):
-    """The collision cubic (K, 4) and its rounding bound (K,); (4, K, 3) inputs."""
-    XT = np.ascontiguousarray(Xc.transpose(0, 2, 1))  # (4, 3, K)
-    DT = np.ascontiguousarray(Dc.transpose(0, 2, 1))
-
+def _cubic(kind, XT, DT, nX, nD):
+    """The collision cubic (4, K) and its rounding bound (K,); (4, 3, K) inputs."""
     def same(i, j):
-        return (DT[i] == DT[j]).all(axis=0)
+        e = DT[i, 0] == DT[j, 0]
+        e &= DT[i, 1] == DT[j, 1]
+        e &= DT[i, 2] == DT[j, 2]
+        return e
 
     if kind == _PT:  # points p, a, b, c
         # Reference vertex: one of a, b, c moving like p makes dw = 0 (table
         # 7.1's last case, one degree less); the cyclic order keeps f the same.
         cub, eps = _cubic_rows(XT, DT, nX, nD, (1, 2), (1, 3), (1, 0))
-        for ref, nxt, nn in ((2, 3, 1), (3, 1, 2)):
-            k = np.flatnonzero(same(ref, 0) & ~same(1, 0))
-            if ref == 3:
-                k = np.flatnonzero(same(3, 0) & ~same(1, 0) & ~same(2, 0))
-            if len(k):
-                cub[k], eps[k] = _cubic_rows(XT[:, :, k], DT[:, :, k], nX[:, k], nD[:, k],
-                                             (ref, nxt), (ref, nn), (ref, 0))
+        s0 = [None, same(1, 0), same(2, 0), same(3, 0)]
+        if s0[2].any() or s0[3].any():
+            for ref, nxt, nn in ((2, 3, 1), (3, 1, 2)):
+                m = s0[ref] & ~s0[1]
+                if ref == 3:
+                    m &= ~s0[2]
+                k = np.flatnonzero(m)
+                if len(k):
+                    cub[:, k], eps[k] = _cubic_rows(XT[:, :, k], DT[:, :, k], nX[:, k],
+                                                    nD[:, k], (ref, nxt), (ref, nn), (ref, 0))
     else:  # points a, b, c, d
         # w from an end of ab to an end of cd moving alike, if any (dw = 0)
         cub, eps = _cubic_rows(XT, DT, nX, nD, (0, 1), (2, 3), (0, 2))
         taken = same(0, 2)
         for i, j in ((0, 3), (1, 2), (1, 3)):
-            k = np.flatnonzero(same(i, j) & ~taken)
-            taken |= same(i, j)
+            sij = same(i, j)
+            if not sij.any():
+                continue
+            k = np.flatnonzero(sij & ~taken)
+            taken |= sij
             if len(k):
-                cub[k], eps[k] = _cubic_rows(XT[:, :, k], DT[:, :, k], nX[:, k], nD[:, k],
-                                             (0, 1), (2, 3), (i, j))
+                cub[:, k], eps[k] = _cubic_rows(XT[:, :, k], DT[:, :, k], nX[:, k], nD[:, k],
+                                                (0, 1), (2, 3), (i, j))
     return cub, eps
 
 
@@ -303,21 +375,144 @@ def _earliest(kind, X0, D, lo, hi, c, eps, delta, V, wide_solver, feps=None):
     return best
 
 
-def _solve(kind, arr):
-    X0, D, cub, eps, S, V = _setup(kind, arr)
-    K = len(X0)
-    delta = NEAR * S + 64.0 * UNIT * (S + _norm(X0).max(axis=1) + _norm(D).max(axis=1))
-    toi = np.full(K, np.inf)
-    rows = np.flatnonzero(~rejects(cub, eps))
-    if len(rows):
-        X, Dr, dr, Vr, er = X0[rows], D[rows], delta[rows], V[rows], eps[rows]
+def _solve(kind, arr, fast=True):
+    """The earliest contact of each query, ``arr`` (8, K, 3); ``fast=False`` takes the
+    careful path (:func:`_earliest`) for every row (the tests compare the two).
 
-        def wide(k, lo, hi):
-            return _events(kind, X[k], Dr[k], lo, hi, dr[k], Vr[k], er[k])
-
-        toi[rows] = _earliest(kind, X, Dr, np.zeros(len(rows)), np.ones(len(rows)), cub[rows],
-                              eps[rows], dr, Vr, wide)
+    Long inputs go in blocks of ``CHUNK`` queries: the temporaries stay small
+    (in cache, and reused by the allocator instead of mapped afresh). The rows
+    the fast path leaves (degenerate ones) are gathered from all blocks and
+    solved in one call of the careful path.
+    """
+    K = arr.shape[1]
+    toi = np.empty(K)
+    slow = []
+    for i in range(0, max(K, 1), CHUNK):
+        t, rows, data = _solve_block(kind, arr[:, i:i + CHUNK], fast)
+        toi[i:i + len(t)] = t
+        if len(rows):
+            slow.append((rows + i, data))
+    if slow:
+        rows = np.concatenate([r for r, _ in slow])
+        data = [np.concatenate([d[j] for _, d in slow], axis=-1) for j in range(6)]
+        toi[rows] = _careful(kind, *data)
     return CCD(np.isfinite(toi), toi)
+
+
+def _careful(kind, XT, DT, cub, eps, delta, V):
+    """:func:`_earliest` on [0, 1] (bands, then 2D and 1D events) for rows given as planes."""
+    Xs = XT.transpose(2, 0, 1)  # (n, 4, 3)
+    Ds = DT.transpose(2, 0, 1)
+
+    def wide(k, lo, hi):
+        return _events(kind, Xs[k], Ds[k], lo, hi, delta[k], V[k], eps[k])
+
+    n = len(eps)
+    return _earliest(kind, Xs, Ds, np.zeros(n), np.ones(n), np.ascontiguousarray(cub.T), eps,
+                     delta, V, wide)
+
+
+def _solve_block(kind, arr, fast):
+    """One block: ``(toi, slow rows, their planes)``; ``toi`` is final except on the slow rows."""
+    XT, DT, cub, eps, S, V, delta = _planes(kind, arr)
+    K = XT.shape[-1]
+    live = ~rejects_planes(cub[0], cub[1], cub[2], cub[3], eps)
+    if live.all():
+        rows = None
+    else:
+        rows = np.flatnonzero(live)
+        if len(rows) == 0:
+            return np.full(K, np.inf), rows, None
+        XT, DT, cub, eps, V, delta = (XT[:, :, rows], DT[:, :, rows], cub[:, rows], eps[rows],
+                                      V[rows], delta[rows])
+    R = XT.shape[-1]
+    if fast:
+        t, slow = _fast_earliest(kind, XT, DT, cub, eps, delta, V)
+        slow = np.flatnonzero(slow)
+    else:
+        t, slow = np.full(R, np.inf), np.arange(R)
+    data = None
+    if len(slow):
+        data = (XT[:, :, slow], DT[:, :, slow], cub[:, slow], eps[slow], delta[slow], V[slow])
+    if rows is None:
+        return t, slow, data
+    toi = np.full(K, np.inf)
+    toi[rows] = t
+    return toi, rows[slow], data
+
+
+def _fast_earliest(kind, XT, DT, c, eps, delta, V):
+    """:func:`_earliest` on [0, 1] for the usual rows, piece by piece, only where still open.
+
+    Every monotone piece of ``f`` either keeps ``|f| > eps`` or changes sign
+    clearly (``|f| > eps`` at both ends); the band of each such piece comes
+    from :func:`newton_band`, and is narrow enough to be decided by one
+    distance test at its middle. Pieces are taken in time order, each only on
+    the rows without a contact yet (the arrays compressed to them). Rows
+    outside the usual case (an end of a piece within ``eps``, a band not
+    confirmed, a wide band) are flagged: the caller solves them with
+    :func:`_earliest`. ``XT, DT`` (4, 3, R), ``c`` (4, R). Returns ``(toi, slow)``.
+    """
+    R = c.shape[1]
+    c0, c1, c2, c3 = c
+    k1, k2 = monotone_pieces(c0, c1, c2, c3)
+    f0 = c0
+    fa = _horner4(c0, c1, c2, c3, k1)
+    fb = _horner4(c0, c1, c2, c3, k2)
+    f1 = ((c3 + c2) + c1) + c0  # Horner at t = 1
+    neps = -eps
+    pieces = ((None, k1, f0, fa, None), (k1, k2, fa, fb, k2 > k1), (k2, None, fb, f1, k2 < 1))
+    slow = np.zeros(R, dtype=bool)
+    info = []
+    for lo, hi, flo, fhi, exists in pieces:
+        up = fhi >= flo
+        s = np.where(up, 1.0, -1.0)
+        glo = np.where(up, flo, -flo)
+        ghi = np.where(up, fhi, -fhi)
+        clear = (glo < neps) & (ghi > eps)
+        none = (glo > eps) | (ghi < neps)
+        if exists is not None:
+            clear &= exists
+            none |= ~exists
+        slow |= ~(clear | none)
+        info.append((lo, hi, s, glo, ghi, clear))
+    best = np.full(R, np.inf)
+    open_ = ~slow
+    within = point_triangle_within_planes if kind == _PT else segment_segment_within_planes
+    for lo, hi, s, glo, ghi, clear in info:
+        k = np.flatnonzero(open_ & clear)
+        if len(k) == 0:
+            continue
+        ek = eps[k]
+        lk = np.zeros(len(k)) if lo is None else lo[k]
+        hk = np.ones(len(k)) if hi is None else hi[k]
+        ok, ta, tb = newton_band(c0[k], c1[k], c2[k], c3[k], s[k], lk, hk, glo[k], ghi[k], ek)
+        slack = tb - ta
+        slack *= 0.5 * V[k]
+        dk = delta[k]
+        ok &= slack <= dk
+        if not ok.all():
+            bad = k[~ok]
+            slow[bad] = True
+            open_[bad] = False
+            k, ta, tb, slack, dk = k[ok], ta[ok], tb[ok], slack[ok], dk[ok]
+            if len(k) == 0:
+                continue
+        tm = ta + tb
+        tm *= 0.5
+        Y = DT[:, :, k]
+        Y *= tm
+        Y += XT[:, :, k]
+        dk += slack
+        hit = within(Y[0], Y[1], Y[2], Y[3], dk)
+        kh = k[hit]
+        best[kh] = ta[hit]
+        open_[kh] = False
+    return best, slow
+
+
+def _horner4(c0, c1, c2, c3, t):
+    return ((c3 * t + c2) * t + c1) * t + c0
 
 
 def _cross2(x, y):
@@ -551,8 +746,8 @@ def _plane_rejects(P0, P1, T0, T1):
     for i in range(3):
         arr = np.stack([P0[:, i], P1[:, i], T0[:, 0], T1[:, 0], T0[:, 1], T1[:, 1], T0[:, 2],
                         T1[:, 2]])
-        _, _, cub, eps, _, _ = _setup(_PT, arr)
-        b = bernstein(cub)
+        _, _, cub, eps, _, _, _ = _planes(_PT, arr)
+        b = bernstein(cub.T)
         ps &= b.min(axis=1) > eps
         ng &= b.max(axis=1) < -eps
     return ps | ng
@@ -710,9 +905,23 @@ def candidate_pairs(lo, hi):
     pairs = pairs.astype(np.int64)
     if len(pairs):
         i, j = pairs[:, 0], pairs[:, 1]
-        ok = np.all((lo[i] <= hi[j]) & (lo[j] <= hi[i]), axis=1)
-        pairs = np.sort(pairs[ok], axis=1)
+        k = _overlapping(lo, hi, i, lo, hi, j)
+        i, j = i[k], j[k]
+        pairs = np.stack([np.minimum(i, j), np.maximum(i, j)], axis=1)
     return pairs
+
+
+def _overlapping(lo_a, hi_a, ia, lo_b, hi_b, ib):
+    """Indices ``k`` where box ``ia[k]`` of (lo_a, hi_a) and box ``ib[k]`` of (lo_b, hi_b)
+    overlap (closed boxes), in order; one axis at a time, on the pairs left."""
+    k = None
+    for ax in np.argsort(-(np.maximum(hi_a.max(axis=0), hi_b.max(axis=0))
+                           - np.minimum(lo_a.min(axis=0), lo_b.min(axis=0))), kind="stable"):
+        a, b = (ia, ib) if k is None else (ia[k], ib[k])
+        ok = lo_a[:, ax][a] <= hi_b[:, ax][b]
+        ok &= lo_b[:, ax][b] <= hi_a[:, ax][a]
+        k = np.flatnonzero(ok) if k is None else k[ok]
+    return k
 
 
 def first_contact(morph, v1=None, faces=None):
@@ -743,10 +952,11 @@ def first_contact(morph, v1=None, faces=None):
     much farther than four median edge lengths (at most 16); in each, the box of
     each face's swept volume (its vertices at both ends of the slab; linear
     motion keeps the face inside it), grown by the near-miss tolerance, and
-    sweep and prune along the axis of largest spread
-    (:func:`candidate_pairs`). Narrow phase: :func:`triangle_triangle` on the
-    overlapping pairs. Slabs go in time order, so the first with a contact
-    has the earliest. Vertices must move linearly over ``[0, 1]``: for paths
+    their overlapping pairs (:func:`candidate_pairs`). Narrow phase: the
+    pairs' 6 vertex-face and 9 edge-edge features, each solved once and only
+    where the feature's own swept boxes overlap (box tests one axis at a time,
+    the longest first, on the pairs left). Slabs go in time order, so the
+    first with a contact has the earliest. Vertices must move linearly over ``[0, 1]``: for paths
     with more knots, call this on each knot interval.
 
     Examples
@@ -776,21 +986,44 @@ def first_contact(morph, v1=None, faces=None):
     knots = np.linspace(0.0, 1.0, slabs + 1)
     pos = [v0 if k == 0 else v1 if k == slabs else v0 + knots[k] * (v1 - v0)
            for k in range(slabs + 1)]
+    edges = _mesh_edges(f, len(v0))
     for k in range(slabs):
-        found = _first_in_slab(pos[k], pos[k + 1], f, pad)
+        found = _first_in_slab(pos[k], pos[k + 1], f, pad, edges)
         if found is not None:
             t, pair = found
             return Contact(float(knots[k] + t * (knots[k + 1] - knots[k])), pair)
     return None
 
 
-def _first_in_slab(x0, x1, f, pad):
+def _mesh_edges(f, n):
+    """The mesh's edges: (E, 2) vertex pairs (sorted, in the order of ``lo * n + hi``)
+    and the (F, 3) edge index of each face's edges ``(f0, f1), (f1, f2), (f2, f0)``."""
+    ea = np.sort(np.stack([f, np.roll(f, -1, axis=1)], axis=2), axis=2)  # (F, 3, 2)
+    key = ea[..., 0] * n + ea[..., 1]
+    ukey, fe = np.unique(key.ravel(), return_inverse=True)
+    return np.stack([ukey // n, ukey % n], axis=1), fe.reshape(-1, 3)
+
+
+def _gather_queries(x0, x1, idx):
+    """Queries (8, M, 3) (a view of contiguous (8, 3, M) planes) of the vertex indices
+    ``idx`` (4, M): each vertex at t = 0 and t = 1."""
+    x0t, x1t = np.ascontiguousarray(x0.T), np.ascontiguousarray(x1.T)
+    A = np.empty((8, 3, idx.shape[1]))
+    for j in range(4):
+        np.take(x0t, idx[j], axis=1, out=A[2 * j])
+        np.take(x1t, idx[j], axis=1, out=A[2 * j + 1])
+    return A.transpose(0, 2, 1)
+
+
+def _first_in_slab(x0, x1, f, pad, edges=None):
     """Earliest contact while vertices move from ``x0`` to ``x1`` (N, 3): (time, pair) or None.
 
     Face pairs whose swept boxes overlap (adjacent ones dropped) give their
     6 vertex-face and 9 edge-edge features; each feature pair is solved once
     (neighbouring face pairs share most of them), and only where the
-    feature's own swept boxes overlap.
+    feature's own swept boxes overlap (tested first: duplicates pass or fail
+    together, so the one kept is the first face pair's, as if deduplicated
+    first). ``edges``: :func:`_mesh_edges` of ``f``, if known.
     """
     t0, t1 = x0[f], x1[f]
     lo = np.minimum(t0.min(axis=1), t1.min(axis=1)) - pad
@@ -802,50 +1035,39 @@ def _first_in_slab(x0, x1, f, pad):
         pairs = pairs[~adjacent]
     if len(pairs) == 0:
         return None
-    n, nf = len(x0), len(f)
+    nf = len(f)
     vlo, vhi = np.minimum(x0, x1) - pad, np.maximum(x0, x1) + pad
     best_t, best_pair = np.inf, None
     # vertex-face: each vertex of one face against the other face
     fid = np.concatenate([np.repeat(pairs[:, 0], 3), np.repeat(pairs[:, 1], 3)])
     vid = np.concatenate([f[pairs[:, 1]].ravel(), f[pairs[:, 0]].ravel()])
     src = np.concatenate([np.repeat(np.arange(len(pairs)), 3)] * 2)
+    ok = _overlapping(vlo, vhi, vid, lo, hi, fid)
+    fid, vid, src = fid[ok], vid[ok], src[ok]
     _, u = np.unique(vid * nf + fid, return_index=True)
     fid, vid, src = fid[u], vid[u], src[u]
-    ok = np.all((vlo[vid] <= hi[fid]) & (lo[fid] <= vhi[vid]), axis=1)
-    fid, vid, src = fid[ok], vid[ok], src[ok]
     if len(fid):
         tri = f[fid]
-        arr = np.stack([x0[vid], x1[vid], x0[tri[:, 0]], x1[tri[:, 0]], x0[tri[:, 1]],
-                        x1[tri[:, 1]], x0[tri[:, 2]], x1[tri[:, 2]]])
+        arr = _gather_queries(x0, x1, np.stack([vid, tri[:, 0], tri[:, 1], tri[:, 2]]))
         toi = _solve(_PT, arr).toi
         k = int(np.argmin(toi))
         if toi[k] < best_t:
             best_t, best_pair = float(toi[k]), src[k]
-    # edge-edge: each edge of one face against each edge of the other
-    ea = np.stack([f, np.roll(f, -1, axis=1)], axis=2)  # (F, 3, 2) edges of each face
-    ea = np.sort(ea, axis=2)
-    e1 = np.repeat(ea[pairs[:, 0]], 3, axis=1).reshape(-1, 2)  # (9P, 2)
-    e2 = np.tile(ea[pairs[:, 1]], (1, 3, 1)).reshape(-1, 2)
+    # edge-edge: each edge of one face against each edge of the other, the edge
+    # of the smaller index first
+    ev, fe = _mesh_edges(f, len(x0)) if edges is None else edges
+    e1 = np.repeat(fe[pairs[:, 0]], 3, axis=1).ravel()  # (9P,)
+    e2 = np.tile(fe[pairs[:, 1]], (1, 3)).ravel()
     src = np.repeat(np.arange(len(pairs)), 9)
-    k1, k2 = e1[:, 0] * n + e1[:, 1], e2[:, 0] * n + e2[:, 1]
-    swap = k1 > k2
-    e1[swap], e2[swap] = e2[swap].copy(), e1[swap].copy()
-    lo_k, hi_k = np.minimum(k1, k2), np.maximum(k1, k2)
-    key = lo_k.astype(np.float64) * (float(n) * n) + hi_k  # exact below 2**53
-    if float(n) ** 4 < 2.0 ** 53:
-        _, u = np.unique(key, return_index=True)
-    else:
-        _, u = np.unique(np.stack([lo_k, hi_k], axis=1), axis=0, return_index=True)
-    e1, e2, src = e1[u], e2[u], src[u]
-    elo1 = np.minimum(vlo[e1[:, 0]], vlo[e1[:, 1]])
-    ehi1 = np.maximum(vhi[e1[:, 0]], vhi[e1[:, 1]])
-    elo2 = np.minimum(vlo[e2[:, 0]], vlo[e2[:, 1]])
-    ehi2 = np.maximum(vhi[e2[:, 0]], vhi[e2[:, 1]])
-    ok = np.all((elo1 <= ehi2) & (elo2 <= ehi1), axis=1)
+    e1, e2 = np.minimum(e1, e2), np.maximum(e1, e2)
+    elo = np.minimum(vlo[ev[:, 0]], vlo[ev[:, 1]])
+    ehi = np.maximum(vhi[ev[:, 0]], vhi[ev[:, 1]])
+    ok = _overlapping(elo, ehi, e1, elo, ehi, e2)
     e1, e2, src = e1[ok], e2[ok], src[ok]
+    _, u = np.unique(e1 * len(ev) + e2, return_index=True)
+    e1, e2, src = e1[u], e2[u], src[u]
     if len(e1):
-        arr = np.stack([x0[e1[:, 0]], x1[e1[:, 0]], x0[e1[:, 1]], x1[e1[:, 1]],
-                        x0[e2[:, 0]], x1[e2[:, 0]], x0[e2[:, 1]], x1[e2[:, 1]]])
+        arr = _gather_queries(x0, x1, np.stack([ev[e1, 0], ev[e1, 1], ev[e2, 0], ev[e2, 1]]))
         toi = _solve(_EE, arr).toi
         k = int(np.argmin(toi))
         if toi[k] < best_t:

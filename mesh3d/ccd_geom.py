@@ -17,6 +17,8 @@ __all__ = [
     "point_triangle_within",
     "segment_segment_distance",
     "segment_segment_within",
+    "segment_segment_within_planes",
+    "point_triangle_within_planes",
     "triangles_intersect",
 ]
 
@@ -141,6 +143,120 @@ def segment_segment_within(a, b, c, d, tol):
     rest = np.flatnonzero(~interior & ~(good & (line > tol)))
     if len(rest):
         out[rest] = segment_segment_distance(a[rest], b[rest], c[rest], d[rest]) <= tol[rest]
+    return out
+
+
+def _dot_p(x, y):
+    out = x[0] * y[0]
+    out += x[1] * y[1]
+    out += x[2] * y[2]
+    return out
+
+
+def _cross_p(x, y):
+    out = np.empty((3,) + x.shape[1:])
+    np.multiply(x[1], y[2], out=out[0])
+    out[0] -= x[2] * y[1]
+    np.multiply(x[2], y[0], out=out[1])
+    out[1] -= x[0] * y[2]
+    np.multiply(x[0], y[1], out=out[2])
+    out[2] -= x[1] * y[0]
+    return out
+
+
+def point_triangle_within_planes(p, a, b, c, tol):
+    """:func:`point_triangle_within` on coordinate planes: ``p, a, b, c`` (3, R) each.
+
+    The same decisions, computed on contiguous (R,) planes (no (R, 3)
+    temporaries); the undecided rows get :func:`point_triangle_distance`.
+
+    >>> o = np.zeros((3, 2)); b = np.array([[1.0] * 2, [0] * 2, [0] * 2]); c = b[[1, 0, 2]]
+    >>> p = np.array([[0.2, -0.1], [0.2, 0.2], [1e-3, 0]])
+    >>> point_triangle_within_planes(p, o, b, c, np.full(2, 1e-2))
+    array([ True, False])
+    """
+    u, v, w = b - a, c - a, p - a
+    n = _cross_p(u, v)
+    nn = _dot_p(n, n)
+    nl = np.sqrt(nn)
+    uu, vv = _dot_p(u, u), _dot_p(v, v)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        beta = _dot_p(n, _cross_p(w, v))
+        beta /= nn
+        gamma = _dot_p(n, _cross_p(u, w))
+        gamma /= nn
+        plane = np.abs(_dot_p(n, w))
+        plane /= nl
+    alpha = 1.0 - beta
+    alpha -= gamma
+    good = nn > 1e-24 * uu * vv
+    inside = good & (alpha >= 0) & (beta >= 0) & (gamma >= 0)
+    cb = c - b
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        far_edge = (alpha < 0) & (-alpha * nl > tol * np.sqrt(_dot_p(cb, cb)))
+        far_edge |= (beta < 0) & (-beta * nl > tol * np.sqrt(vv))
+        far_edge |= (gamma < 0) & (-gamma * nl > tol * np.sqrt(uu))
+    far = good & ~inside & ((plane > tol) | far_edge)
+    out = inside & (plane <= tol)
+    rest = np.flatnonzero(~inside & ~far)
+    if len(rest):
+        out[rest] = point_triangle_distance(p[:, rest].T, a[:, rest].T, b[:, rest].T,
+                                            c[:, rest].T) <= tol[rest]
+    return out
+
+
+def segment_segment_within_planes(a, b, c, d, tol):
+    """:func:`segment_segment_within` on coordinate planes, (3, R) each, with one more
+    early decision.
+
+    Where the lines' closest points ``(s, t)`` lie outside the segments, the
+    squared distance ``|w + s u - t v|**2`` is a convex quadratic with its
+    minimum there, so over the segments (``0 <= s <= 1``) it is at least the
+    lines' plus ``ds**2 (|u|**2 |v|**2 - (u.v)**2) / |v|**2``, ``ds`` the
+    distance of ``s`` from [0, 1] (the same for ``t``, with ``|u|**2``).
+    Where that bound is above ``2 tol`` and the lines are at least 0.01 rad
+    from parallel (``s`` and ``t`` are then accurate to about 1e-11 of the
+    query's size), the segments are farther than ``tol``: at a root of the
+    edge-edge cubic the lines meet, so this decides the misses that pass an
+    end, which the line distance cannot.
+
+    >>> a, b = np.zeros((3, 1)), np.array([[1.0], [0], [0]])
+    >>> segment_segment_within_planes(a, b, np.array([[0.5], [-1], [1e-3]]),
+    ...                               np.array([[0.5], [1], [1e-3]]), np.array([1e-2]))
+    array([ True])
+    """
+    u, v, w = b - a, d - c, a - c
+    uu, uv, vv, uw, vw = _dot_p(u, u), _dot_p(u, v), _dot_p(v, v), _dot_p(u, w), _dot_p(v, w)
+    den = uu * vv
+    uuvv = den.copy()
+    den -= uv * uv
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = uv * vw
+        s -= vv * uw
+        s /= den
+        t = uu * vw
+        t -= uv * uw
+        t /= den
+    good = den > 1e-24 * uuvv
+    s0, t0 = np.where(good, s, 0.0), np.where(good, t, 0.0)
+    gap = w + s0 * u
+    gap -= t0 * v
+    line = np.sqrt(_dot_p(gap, gap))
+    interior = good & (s > 0) & (s < 1) & (t > 0) & (t < 1)
+    out = interior & (line <= tol)
+    decided = interior | (good & (line > tol))
+    wide = ~decided & (den > 1e-4 * uuvv)
+    if wide.any():
+        ds = np.maximum(np.maximum(s - 1.0, -s), 0.0)
+        dt = np.maximum(np.maximum(t - 1.0, -t), 0.0)
+        tt = 4.0 * tol * tol
+        with np.errstate(invalid="ignore", over="ignore"):
+            far = (ds * ds * den > tt * vv) | (dt * dt * den > tt * uu)
+        decided |= wide & far
+    rest = np.flatnonzero(~decided)
+    if len(rest):
+        out[rest] = segment_segment_distance(a[:, rest].T, b[:, rest].T, c[:, rest].T,
+                                             d[:, rest].T) <= tol[rest]
     return out
 
 

@@ -42,7 +42,10 @@ __all__ = [
     "degree",
     "horner",
     "horner_derivative",
+    "monotone_pieces",
+    "newton_band",
     "rejects",
+    "rejects_planes",
 ]
 
 #: Unit roundoff of float64.
@@ -110,16 +113,48 @@ def rejects(c, eps):
     >>> rejects(c, np.array([1e-12, 1e-12]))
     array([ True, False])
     """
-    b = bernstein(c)
-    bern = (b.min(axis=1) > eps) | (b.max(axis=1) < -eps)
+    return rejects_planes(*np.asarray(c).T, eps)
+
+
+def rejects_planes(c0, c1, c2, c3, eps):
+    """:func:`rejects` on coefficient planes (R,) each, with few temporaries.
+
+    >>> rejects_planes(*np.array([[1.0, -0.5], [0, 1], [0, 0], [0, 0]]), np.full(2, 1e-12))
+    array([ True, False])
+    """
+    # Bernstein coefficients b0 = c0, b1 = c0 + c1/3, b2 = c0 + (2 c1 + c2)/3,
+    # b3 = c0 + c1 + c2 + c3: all above eps or all below -eps means no root
+    neps = -eps
+    b = c1 / 3.0
+    b += c0
+    pos = (c0 > eps) & (b > eps)
+    neg = (c0 < neps) & (b < neps)
+    np.multiply(c1, 2.0, out=b)
+    b += c2
+    b /= 3.0
+    b += c0
+    pos &= b > eps
+    neg &= b < neps
+    f1 = c0 + c1
+    f1 += c2
+    f1 += c3
+    pos &= f1 > eps
+    neg &= f1 < neps
+    out = pos | neg
     # Appendix C: a monotone cubic with the same sign at both ends has no root.
-    c1, c2, c3 = c[:, 1], c[:, 2], c[:, 3]
-    disc = c2 * c2 - 3.0 * c3 * c1
-    d0, d1, d2 = c1, c1 + c2, c1 + 2.0 * c2 + 3.0 * c3  # f' in Bernstein form
-    monotone = (disc < 0) | ((d0 > 0) & (d1 > 0) & (d2 > 0)) | ((d0 < 0) & (d1 < 0) & (d2 < 0))
-    f0, f1 = b[:, 0], b[:, 3]
-    same = ((f0 > eps) & (f1 > eps)) | ((f0 < -eps) & (f1 < -eps))
-    return bern | (monotone & same)
+    same = ((c0 > eps) & (f1 > eps)) | ((c0 < neps) & (f1 < neps))
+    same &= ~out
+    if same.any():
+        disc = c2 * c2
+        disc -= 3.0 * c3 * c1
+        d1 = c1 + c2  # f' in Bernstein form: c1, c1 + c2, c1 + 2 c2 + 3 c3
+        d2 = c1 + 2.0 * c2
+        d2 += 3.0 * c3
+        monotone = disc < 0
+        monotone |= (c1 > 0) & (d1 > 0) & (d2 > 0)
+        monotone |= (c1 < 0) & (d1 < 0) & (d2 < 0)
+        out |= monotone & same
+    return out
 
 
 def critical_points(c):
@@ -401,3 +436,128 @@ def bands(c, eps, lo, hi, _fast=True):
     v_out[flat], a_out[flat], b_out[flat] = valid, start, stop
     valid, start, stop = v_out, a_out, b_out
     return valid.reshape(r, 3), start.reshape(r, 3), stop.reshape(r, 3)
+
+
+def monotone_pieces(c0, c1, c2, c3):
+    """The monotone pieces of ``f`` on ``[0, 1]``, coefficient planes (R,) each.
+
+    Returns ``(k1, k2)``, (R,) each, ``0 < k1 <= k2 <= 1``: the critical
+    points inside ``(0, 1)`` in order (1 where there are fewer), so the pieces
+    are ``[0, k1]``, ``[k1, k2]`` (where ``k2 > k1``) and ``[k2, 1]`` (where
+    ``k2 < 1``); the same as :func:`critical_points` sorts, on planes.
+
+    >>> k1, k2 = monotone_pieces(*np.array([[0.0], [-3.0], [0.0], [4.0]]))  # 4t**3 - 3t
+    >>> float(k1[0]), float(k2[0])
+    (0.5, 1.0)
+    """
+    a = 3.0 * c3
+    b = 2.0 * c2
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        sq = np.sqrt(b * b - 4.0 * a * c1)  # NaN: no real critical point
+        q = b + np.where(b >= 0, sq, -sq)
+        q *= -0.5
+        r1 = q / a
+        r2 = c1 / q
+        lin = a == 0
+        if lin.any():
+            r1 = np.where(lin, -c1 / b, r1)
+            r2[lin] = np.nan
+    k1 = np.where((r1 > 0) & (r1 < 1), r1, 1.0)
+    k2 = np.where((r2 > 0) & (r2 < 1), r2, 1.0)
+    return np.minimum(k1, k2), np.maximum(k1, k2)
+
+
+def _h(c0, c1, c2, c3, t):
+    f = c3 * t
+    f += c2
+    f *= t
+    f += c1
+    f *= t
+    f += c0
+    return f
+
+
+def newton_band(c0, c1, c2, c3, s, lo, hi, glo, ghi, eps, max_iter=40):
+    """The band ``|f| <= eps`` on a piece where ``h = s f`` increases through it.
+
+    ``h(lo) = glo < -eps`` and ``h(hi) = ghi > eps``, all (R,): the usual
+    case of :func:`bands`, a clear sign change on a monotone piece. Newton's
+    method from the false-position point, kept inside a shrinking bracket
+    (bisection where a step would leave it), on the rows not yet converged;
+    then the band is a little interval around the root, each end checked to
+    be outside the band (``h(ta) < -eps``, ``h(tb) > eps``: with ``h``
+    monotone, the band lies between them), as :func:`bands` does.
+
+    Returns
+    -------
+    ok : (R,) bool
+        False where the check failed (the caller solves these rows the
+        careful way): the band of the other rows is exactly enclosed.
+    ta, tb : (R,) float64
+        The band's ends (where ``ok``).
+
+    Examples
+    --------
+    >>> one = np.ones(1)
+    >>> ok, ta, tb = newton_band(-0.25 * one, 0 * one, one, 0 * one, one, 0 * one, one,
+    ...                          -0.25 * one, 0.75 * one, 1e-12 * one)
+    >>> bool(ok[0]), round(float(ta[0]), 9), round(float(tb[0]), 9)
+    (True, 0.5, 0.5)
+    """
+    d2, d1 = 3.0 * c3, 2.0 * c2
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        # h = s f: the coefficients times s, once
+        a0, a1, a2, a3 = s * c0, s * c1, s * c2, s * c3
+        e1, e2 = 2.0 * a2, 3.0 * a3
+        t = glo / (ghi - glo)
+        t *= lo - hi
+        t += lo
+        t = np.where((t > lo) & (t < hi), t, 0.5 * (lo + hi))
+        out = t
+        idx = None  # all rows
+        bl, bh, ft = lo.copy(), hi.copy(), 0.1 * eps
+        for _ in range(max_iter):
+            h = _h(a0, a1, a2, a3, t)
+            dh = e2 * t
+            dh += e1
+            dh *= t
+            dh += a1
+            neg = h < 0
+            np.copyto(bl, t, where=neg)
+            np.copyto(bh, t, where=~neg)
+            dx = h / dh
+            tn = t - dx
+            np.abs(h, out=h)
+            done = h <= ft
+            np.abs(dx, out=dx)
+            done |= dx <= XACC  # converged to the last bits (or no step)
+            done |= bh - bl <= XACC
+            bad = ~((tn >= bl) & (tn <= bh))  # NaN too
+            bad &= ~done
+            if bad.any():
+                np.copyto(tn, 0.5 * (bl + bh), where=bad)
+            np.copyto(tn, t, where=done)
+            if idx is None:
+                out = tn
+            else:
+                out[idx] = tn
+            nd = int(np.count_nonzero(done))
+            if nd == len(done):
+                break
+            if nd * 4 >= len(done):  # compress: the converged rows are final
+                keep = np.flatnonzero(~done)
+                idx = keep if idx is None else idx[keep]
+                a0, a1, a2, a3, bl, bh, ft, e1, e2 = (x[keep] for x in (
+                    a0, a1, a2, a3, bl, bh, ft, e1, e2))
+                tn = tn[keep]
+            t = tn
+    rk = out
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        dfk = ((d2 * rk + d1) * rk + c1)
+        half = 1.25 * eps / np.abs(dfk)
+        ta = np.maximum(rk - half, lo)
+        tb = np.minimum(rk + half, hi)
+        ok = np.isfinite(half)
+        ok &= (ta == lo) | (s * _h(c0, c1, c2, c3, ta) < -eps)
+        ok &= (tb == hi) | (s * _h(c0, c1, c2, c3, tb) > eps)
+    return ok, ta, tb

@@ -439,6 +439,198 @@ def test_vectorised_equals_one_by_one():
         assert one.toi[0] == res.toi[i] or (np.isinf(one.toi[0]) and np.isinf(res.toi[i]))
 
 
+def _mixed_queries(kind, rng, k):
+    """Generic contacts, misses by 1e-6 and 1e-9, contacts at t = 0 and 1, near-coplanar and
+    small-integer (degenerate) queries, as one (8, n, 3) array."""
+    gen = point_triangle_queries if kind == "pt" else edge_edge_queries
+    parts = [gen(rng, k)[0], gen(rng, k, margin=1e-6)[0], gen(rng, k, margin=1e-9)[0],
+             gen(rng, k, tc=np.zeros(k))[0], gen(rng, k, tc=np.ones(k))[0],
+             gen(rng, k, speed=1e-7)[0]]
+    ints = rng.integers(-4, 5, (8, k, 3)) / 4.0
+    parts.append(ints)
+    q = np.concatenate(parts, axis=1)
+    flat = q.copy()
+    flat[..., 2] *= 1e-9  # nearly coplanar motion
+    return np.concatenate([q, flat], axis=1)
+
+
+@pytest.mark.parametrize("kind", ["pt", "ee"])
+def test_fast_path_agrees_with_the_careful_path(kind):
+    """The usual rows are solved by newton_band and one distance test per band; the
+    careful path (bands, then _earliest) on every row must agree: the same hits, and
+    times within the band's width (both are never later than the contact)."""
+    rng = np.random.default_rng(31)
+    q = _mixed_queries(kind, rng, 400)
+    k = ccd._PT if kind == "pt" else ccd._EE
+    fast = ccd._solve(k, q)
+    slow = ccd._solve(k, q, fast=False)
+    assert np.array_equal(fast.hit, slow.hit)
+    both = fast.hit
+    assert np.abs(fast.toi[both] - slow.toi[both]).max() <= 1e-12
+
+
+@pytest.mark.parametrize("kind", ["pt", "ee"])
+def test_blocks_equal_one_call(kind, monkeypatch):
+    rng = np.random.default_rng(32)
+    q = _mixed_queries(kind, rng, 100)
+    fn = point_triangle if kind == "pt" else edge_edge
+    whole = fn(*q)
+    monkeypatch.setattr(ccd, "CHUNK", 97)
+    blocks = fn(*q)
+    assert np.array_equal(whole.hit, blocks.hit)
+    assert np.array_equal(whole.toi, blocks.toi)
+
+
+def test_newton_band_encloses_the_band():
+    """Where newton_band confirms a band, |f| > eps just outside it (exactly, with
+    fractions) and f changes sign inside: the band holds the root."""
+    from mesh3d.ccd_poly import newton_band
+    rng = np.random.default_rng(33)
+    r = rng.uniform(0, 1, (3, 2000))
+    scale = rng.uniform(0.1, 10, 2000)
+    # scale * (t - r0)(t - r1)(t - r2) around its root r0 (the rows with a clear sign
+    # change there)
+    c3 = scale
+    c2 = -scale * r.sum(0)
+    c1 = scale * (r[0] * r[1] + r[1] * r[2] + r[0] * r[2])
+    c0 = -scale * r.prod(0)
+    lo = r[0] - 0.3 * np.abs(r[0] - r[1:]).min(0)
+    hi = r[0] + 0.3 * np.abs(r[0] - r[1:]).min(0)
+    f = lambda t: ((c3 * t + c2) * t + c1) * t + c0  # noqa: E731
+    flo, fhi = f(lo), f(hi)
+    s = np.where(fhi >= flo, 1.0, -1.0)
+    eps = 1e-14 * scale
+    use = (s * flo < -eps) & (s * fhi > eps)
+    ok, ta, tb = newton_band(c0[use], c1[use], c2[use], c3[use], s[use], lo[use], hi[use],
+                             s[use] * flo[use], s[use] * fhi[use], eps[use])
+    assert ok.mean() > 0.99
+    for i in np.flatnonzero(ok)[:200]:
+        j = np.flatnonzero(use)[i]
+        cs = [Fr(float(x)) for x in (c0[j], c1[j], c2[j], c3[j])]
+
+        def fx(t, cs=cs):
+            t = Fr(float(t))
+            return ((cs[3] * t + cs[2]) * t + cs[1]) * t + cs[0]
+        sg, e = Fr(float(s[j])), Fr(float(eps[j]))
+        assert ta[i] == lo[j] or sg * fx(ta[i]) < -e
+        assert tb[i] == hi[j] or sg * fx(tb[i]) > e
+        assert ta[i] <= r[0, j] <= tb[i] or abs(r[0, j] - 0.5 * (ta[i] + tb[i])) < 1e-12
+
+
+def test_plane_distance_tests_match_the_distances():
+    """The plane-wise within tests decide as the distances do: exactly, away from
+    tol's rounding; segment ends passed by a little (the early bound of the lines'
+    closest points) included."""
+    from mesh3d.ccd_geom import (
+        point_triangle_within_planes,
+        segment_segment_within,
+        segment_segment_within_planes,
+    )
+    rng = np.random.default_rng(34)
+    n = 20000
+    q, _ = edge_edge_queries(rng, n, margin=0.0)
+    qm = [edge_edge_queries(rng, n, margin=m)[0] for m in (1e-9, 3e-9, 1e-8, 1e-6)]
+    for qq in [q] + qm:
+        t = rng.uniform(0, 1, n)
+        x = [qq[2 * j] + t[:, None] * (qq[2 * j + 1] - qq[2 * j]) for j in range(4)]
+        d = segment_segment_distance(*x)
+        for tol in (1e-9, 2e-9, 1e-8, 1e-6):
+            tl = np.full(n, tol)
+            got = segment_segment_within_planes(*[y.T for y in x], tl)
+            assert np.array_equal(got, segment_segment_within(*x, tl))
+            far = d > tol * (1 + 1e-6)
+            near = d <= tol * (1 - 1e-6)
+            assert not got[far].any() and got[near].all()
+    # at the edge-edge cubic's roots, the lines meet: the early bound decides there
+    for m in (1e-9, 2e-9, 5e-9, 1e-6):
+        qq, tc = edge_edge_queries(rng, n, margin=m)
+        x = [qq[2 * j] + tc[:, None] * (qq[2 * j + 1] - qq[2 * j]) for j in range(4)]
+        d = segment_segment_distance(*x)
+        tl = np.full(n, 2e-9 * size_of(qq[:, 0]))
+        got = segment_segment_within_planes(*[y.T for y in x], tl)
+        assert np.array_equal(got, d <= tl)
+    for m in (0.0, 1e-9, 1e-6):
+        qq, tc = point_triangle_queries(rng, n, margin=m)
+        x = [qq[2 * j] + tc[:, None] * (qq[2 * j + 1] - qq[2 * j]) for j in range(4)]
+        d = point_triangle_distance(*x)
+        for tol in (1e-9, 1e-8, 1e-6):
+            tl = np.full(n, tol)
+            got = point_triangle_within_planes(*[y.T for y in x], tl)
+            assert np.array_equal(got, ccd.point_triangle_within(*x, tl))
+            assert not got[d > tol * (1 + 1e-6)].any() and got[d <= tol * (1 - 1e-6)].all()
+
+
+def _exact_seg_dist2(a, b, c, d):
+    """Squared distance of segments ab, cd (3-vectors of floats), exactly (fractions)."""
+    a, b, c, d = ([Fr(float(x)) for x in p] for p in (a, b, c, d))
+    u = [b[i] - a[i] for i in range(3)]
+    v = [d[i] - c[i] for i in range(3)]
+    w = [a[i] - c[i] for i in range(3)]
+
+    def dot(x, y):
+        return sum(x[i] * y[i] for i in range(3))
+
+    def q(s, t):
+        g = [w[i] + s * u[i] - t * v[i] for i in range(3)]
+        return dot(g, g)
+
+    def clamp(x):
+        return min(max(x, Fr(0)), Fr(1))
+
+    uu, uv, vv, uw, vw = dot(u, u), dot(u, v), dot(v, v), dot(u, w), dot(v, w)
+    cands = []
+    den = uu * vv - uv * uv
+    if den > 0:
+        s = (uv * vw - vv * uw) / den
+        t = (uu * vw - uv * uw) / den
+        if 0 <= s <= 1 and 0 <= t <= 1:
+            cands.append(q(s, t))
+    for s in (Fr(0), Fr(1)):  # t optimal for this s: v.(w + s u - t v) = 0
+        cands.append(q(s, clamp((vw + s * uv) / vv) if vv else Fr(0)))
+    for t in (Fr(0), Fr(1)):  # s optimal: u.(w + s u - t v) = 0
+        cands.append(q(clamp((t * uv - uw) / uu) if uu else Fr(0), t))
+    return min(cands)
+
+
+def test_segment_bound_is_conservative_exactly():
+    """Where the lines meet (at the edge-edge cubic's roots) just past a segment's end,
+    the plane-wise test's early bound decides; the exact distance (fractions) agrees:
+    every 'farther than tol' is, and every 'within' is within. Nearly parallel edges
+    (0.01 to 0.05 rad) included, near the bound's threshold."""
+    from mesh3d.ccd_geom import segment_segment_within_planes
+    rng = np.random.default_rng(35)
+    rows = []
+    for m in (5e-10, 1e-9, 1.5e-9, 2e-9, 3e-9, 1e-8):
+        qq, tc = edge_edge_queries(rng, 150, margin=m)
+        x = [qq[2 * j] + tc[:, None] * (qq[2 * j + 1] - qq[2 * j]) for j in range(4)]
+        rows.append(x)
+    # nearly parallel: cd turned towards ab by a small angle, crossing near b
+    k = 150
+    a = rng.uniform(-1, 1, (k, 3))
+    b = rng.uniform(-1, 1, (k, 3))
+    ab = (b - a) / np.linalg.norm(b - a, axis=1, keepdims=True)
+    perp = np.cross(ab, rng.normal(size=(k, 3)))
+    perp /= np.linalg.norm(perp, axis=1, keepdims=True)
+    ang = rng.uniform(0.01, 0.05, (k, 1))
+    dirc = np.cos(ang) * ab + np.sin(ang) * perp
+    x0 = b + rng.uniform(0.5e-9, 4e-9, (k, 1)) * ab
+    rows.append([a, b, x0 - 0.3 * dirc, x0 - 1.3 * dirc])
+    n_far = n_in = 0
+    for x in rows:
+        tol = np.full(len(x[0]), 1e-9)
+        got = segment_segment_within_planes(*[y.T for y in x], tol)
+        for i in range(len(tol)):
+            d2 = _exact_seg_dist2(x[0][i], x[1][i], x[2][i], x[3][i])
+            t2 = Fr(float(tol[i])) ** 2
+            if got[i]:
+                assert d2 <= t2 * Fr(1000001, 1000000), i
+                n_in += 1
+            else:
+                assert d2 > t2 * Fr(999999, 1000000), i
+                n_far += 1
+    assert n_far > 100 and n_in > 20
+
+
 # --- static geometry -----------------------------------------------------------------------------
 
 
