@@ -196,7 +196,17 @@ class _Source:
         """Straight distance from ``x`` to the nearest visible point of C0.
 
         Returns (dist, foot, sigma) with +inf where no point of C0 is visible.
+        Points go in blocks, so that the (points x C0 edges) tables stay small.
         """
+        block = max(1, 1_000_000 // max(len(self.a), 1))
+        if len(x) <= block:
+            return self._direct(x, wx)
+        parts = [self._direct(x[lo:lo + block],
+                              None if wx is None else (wx[0][lo:lo + block], wx[1][lo:lo + block]))
+                 for lo in range(0, len(x), block)]
+        return tuple(np.concatenate([p[i] for p in parts]) for i in range(3))
+
+    def _direct(self, x, wx):
         n, k = len(x), len(self.a)
         e = self.b - self.a
         el2 = np.maximum((e * e).sum(axis=1), TINY)
@@ -483,9 +493,10 @@ def _area(ring) -> float:
 
 
 def _locate(points, query):
-    """Index in ``points`` of each query point (they are vertices of the region)."""
-    d = np.hypot(*(points[None] - query[:, None]).transpose(2, 0, 1))
-    return np.argmin(d, axis=1)
+    """Index in ``points`` of the nearest point to each query (a k-d tree)."""
+    from scipy.spatial import cKDTree
+
+    return cKDTree(points).query(query)[1]
 
 
 def _chain_wedges(region: _Region, dense, closed, agrees):
