@@ -4,13 +4,16 @@
     growmorph demo [--out DIR] [--example NAME]
     growmorph inspect FILE.svg
     growmorph compare PAIRS.json --methods perimeter,linear,... --out DIR
+    growmorph mesh A.obj B.ply -o morph.glb [--gif morph.gif] [--png strip.png]
+                   [--anchor I J] [--weights mean-value|tutte|harmonic] [--frame T out.obj]
 
 SOURCE and TARGET are ``file.svg``, ``file.svg#id`` or ``file.svg#index``
 (the index ``growmorph inspect`` prints); without a selector, what the
 file draws (its drawn shapes united). Shapes with holes or several pieces
 are morphed by ``--method linear``; the other methods take one simple
 outline and say so. ``--source-subpath K`` / ``--target-subpath K`` take
-one subpath's outline instead. Every option is
+one subpath's outline instead. ``growmorph mesh`` morphs two disc meshes
+(any file trimesh reads) by topology merging (:mod:`mesh3d`). Every option is
 checked when the command line is read (status 2, with the option named);
 other errors print one line ``growmorph: error: ...`` saying what to do and
 exit with status 1; ``--debug`` shows the traceback instead. An output
@@ -348,6 +351,124 @@ def cmd_compare(args):
     return 0
 
 
+#: Weights of the mesh parametrisations (:data:`mesh3d.parametrization.WEIGHTS`; named here
+#: so that reading the command line does not import mesh3d).
+MESH_WEIGHTS = ("mean-value", "tutte", "harmonic")
+#: Suffixes of ``growmorph mesh``'s outputs.
+GLTF_SUFFIXES = (".glb", ".gltf")
+FRAME_SUFFIXES = (".obj", ".ply", ".stl", ".off")
+
+
+def _suffixed(suffixes, what):
+    """An argparse ``type``: a file name ending in one of ``suffixes``."""
+    def convert(text):
+        if Path(text).suffix.lower() not in suffixes:
+            raise argparse.ArgumentTypeError(
+                f"{text!r}: expected a {what} file name ending in "
+                f"{', '.join(suffixes[:-1])} or {suffixes[-1]}")
+        return text
+    convert.__name__ = what
+    return convert
+
+
+class _FrameAction(argparse.Action):
+    """``--frame T OUT``, repeatable: T in [0, 1], OUT an OBJ, PLY, STL or OFF file."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        t, out = values
+        try:
+            t = opt.number(t, "t", 0.0, 1.0)
+        except InvalidOptionError as err:
+            raise argparse.ArgumentError(self, f"{str(err)[3:]}; give T OUT, e.g. "
+                                               "--frame 0.5 half.obj") from err
+        try:
+            _suffixed(FRAME_SUFFIXES, "mesh")(out)
+        except argparse.ArgumentTypeError as err:
+            raise argparse.ArgumentError(self, str(err)) from err
+        frames = list(getattr(namespace, self.dest, None) or [])
+        frames.append((t, out))
+        setattr(namespace, self.dest, frames)
+
+
+def _mesh_outputs(args) -> dict:
+    """``{option: path}`` of ``growmorph mesh``'s outputs."""
+    outputs = {flag: getattr(args, name) for name, flag in
+               (("output", "-o"), ("gif", "--gif"), ("png", "--png"))
+               if getattr(args, name) not in (None, "")}
+    for t, path in args.frame or ():
+        outputs[f"--frame {t:g}"] = path
+    return outputs
+
+
+def _read_disc(path, role):
+    """A mesh file as a trimesh, checked to be a disc; errors name the file and the fix."""
+    from mesh3d import InvalidMeshError, check_disc
+    from mesh3d.io import load_mesh
+
+    try:
+        os.stat(path)
+    except OSError as err:
+        raise InvalidMeshError(f"cannot read {path}: {err.strerror}; check the file name") \
+            from err
+    try:
+        mesh = load_mesh(path)
+    except InvalidMeshError as err:
+        raise InvalidMeshError(f"{err}; give a triangle mesh file trimesh reads (OBJ, PLY, "
+                               "STL, OFF, glTF/GLB)") from err
+    try:
+        disc = check_disc(mesh)
+    except InvalidMeshError as err:
+        msg = str(err)
+        msg = msg[len("mesh: "):] if msg.startswith("mesh: ") else msg
+        raise InvalidMeshError(f"{path} (the {role}): {msg}") from err
+    return mesh, disc
+
+
+def _check_anchor(anchor, discs, paths):
+    """``--anchor I J``: each a boundary vertex of its mesh, said before the slow work."""
+    for i, disc, path in zip(anchor, discs, paths):
+        n = len(disc.vertices)
+        if i >= n:
+            raise InvalidOptionError(f"--anchor: {path} has {n} vertices (0 to {n - 1}), "
+                                     f"not {i}; give a vertex index of the file")
+        if i not in set(disc.boundary.tolist()):
+            near = ", ".join(str(int(k)) for k in disc.boundary[:4])
+            raise InvalidOptionError(f"--anchor: vertex {i} of {path} is not on its boundary; "
+                                     f"give a boundary vertex (for example {near})")
+
+
+def cmd_mesh(args):
+    outputs = _mesh_outputs(args)
+    if not outputs:
+        raise GrowmorphError("nothing to write: give -o OUT.glb, --gif, --png or "
+                             "--frame T OUT.obj")
+    inputs = [args.source, args.target]
+    check_outputs(outputs, inputs)
+    import mesh3d
+    from mesh3d.io import render_filmstrip, save_frame, save_gif, save_gltf
+
+    (a, da), (b, db) = _read_disc(args.source, "source"), _read_disc(args.target, "target")
+    if args.anchor is not None:
+        _check_anchor(args.anchor, (da, db), inputs)
+    try:
+        m = mesh3d.morph(a, b, anchor=args.anchor, weights=args.weights)
+    except mesh3d.ParametrizationError as err:
+        hint = "; try --weights mean-value" if args.weights == "harmonic" else ""
+        raise mesh3d.ParametrizationError(f"{args.source} and {args.target}: {err}{hint}") \
+            from err
+    written = []
+    if args.output:
+        written.append(save_gltf(m, args.output))
+    if args.gif:
+        written.append(save_gif(m, args.gif, n=args.frames, duration=args.duration))
+    if args.png:
+        written.append(render_filmstrip(m, args.png, n=args.png_frames))
+    for t, path in args.frame or ():
+        written.append(save_frame(m, path, t))
+    _report(written)
+    return 0
+
+
 def _checked(check, *args, **kwargs):
     """An argparse ``type`` from a check of :mod:`growmorph.options` (bad values: usage errors)."""
     def convert(text):
@@ -472,6 +593,35 @@ def _parser():
     p.add_argument("file")
     p.add_argument("--tolerance", type=tolerance, default=1e-3)
     p.set_defaults(func=cmd_inspect)
+
+    p = sub.add_parser("mesh", help="morph one disc mesh into another (topology merging)",
+                       description="SOURCE and TARGET are triangle meshes that trimesh reads "
+                                   "(OBJ, PLY, STL, OFF, glTF/GLB), each a topological disc: "
+                                   "one piece, one boundary loop, no handles.")
+    p.add_argument("source", help="the source mesh file")
+    p.add_argument("target", help="the target mesh file")
+    p.add_argument("-o", "--output", type=_suffixed(GLTF_SUFFIXES, "glTF"),
+                   help="glTF 2.0 file to write (.glb or .gltf): the supermesh at t = 0 with "
+                        "the t = 1 shape as a morph target (a shape key in Blender)")
+    p.add_argument("--gif", help="animated GIF to write ('-': standard output)")
+    p.add_argument("--png", help="PNG filmstrip to write ('-': standard output)")
+    p.add_argument("--frame", nargs=2, action=_FrameAction, metavar=("T", "OUT"), default=None,
+                   help="write the mesh at time T in [0, 1] to OUT (.obj, .ply, .stl or .off); "
+                        "repeatable")
+    p.add_argument("--anchor", nargs=2, type=_checked(opt.whole, "anchor", 0), default=None,
+                   metavar=("I", "J"),
+                   help="boundary vertex I of SOURCE meets boundary vertex J of TARGET "
+                        "(0-based indices as the files list them; default: the rotation "
+                        "that best matches the boundaries)")
+    p.add_argument("--weights", default="mean-value", choices=MESH_WEIGHTS,
+                   help="weights of the planar parametrisations (default mean-value)")
+    p.add_argument("--frames", type=_checked(opt.whole, "frames", 2, 1000), default=21,
+                   help="frames of the GIF, 2..1000 (default 21)")
+    p.add_argument("--duration", type=_checked(opt.number, "duration", 0.0, above=True),
+                   default=2.0, help="seconds of the GIF, > 0 (default 2)")
+    p.add_argument("--png-frames", type=_checked(opt.whole, "png-frames", 1, 100), default=5,
+                   help="frames in the PNG filmstrip, 1..100 (default 5)")
+    p.set_defaults(func=cmd_mesh)
     return ap
 
 
