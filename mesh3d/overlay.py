@@ -9,16 +9,18 @@ with one shared boundary polygon, then overlaid there:
    vertex, with bit-identical coordinates. A split face is a fan on the split
    edge; a face with two split edges gets a vertex at its centroid.
 2. *Vertex-place correspondence* (3.7.1): every vertex of one mesh is located
-   in the other: a float hint (matplotlib's trapezoid map) accepted by exact
+   in the other: a float hint (a uniform grid of the faces) accepted by exact
    orientation tests, else by walking along a straight line from the
    previous hit.
 3. *Edge insertion* (4.2.2): the proper crossings of source and target edges
    are decided by exact tests on the candidate pairs of a uniform grid and
    ordered along each edge; the piece between two crossings lies in the face
-   of the other mesh on the far side of the first. Every edge with a
-   degenerate contact (an end on an edge or a vertex of the other mesh, a
-   vertex of the other mesh on it, an overlap) is walked through the other
-   mesh face to face, listing the edges it crosses, the vertices it passes
+   of the other mesh on the far side of the first (an edge may start or end
+   on a vertex of the other mesh); an edge of both meshes (the shared
+   boundary, identical regions) is one piece. Every other edge with a
+   degenerate contact (an end on an edge of the other mesh, both ends on its
+   vertices, a vertex of the other mesh on it, an overlap) is walked through
+   the other mesh face to face, listing the edges it crosses, the vertices it passes
    through and the edges it runs along, in order. With ``walk=True`` every
    edge of both meshes is walked (the thesis's algorithm as written; same
    result, slower).
@@ -41,6 +43,8 @@ supermesh face lies in exactly one source face and one target face
 and barycentric coordinates in both meshes.
 """
 
+import functools
+import gc
 from typing import NamedTuple
 
 import numpy as np
@@ -51,7 +55,7 @@ from .errors import InvalidMeshError, OverlayError
 from .mesh import check_disc, unique_edges
 from .parametrization import WEIGHTS, _solve, align_boundaries, boundary_fractions
 from .predicates import CCW_ERRBOUND_A as _BOUND
-from .predicates import orient, orient2d
+from .predicates import orient, orient2d, orient2d_xy
 
 __all__ = ["PlanarOverlay", "Supermesh", "overlay_triangulations", "supermesh"]
 
@@ -61,14 +65,34 @@ SNAP = 1e-9
 SNAP_UV = 1e-12
 
 
+def _no_gc(fn):
+    """Run ``fn`` with Python's cyclic garbage collector paused.
+
+    The overlay makes hundreds of thousands of small tuples (locations,
+    half-edge keys, walk events) and no reference cycles; the collector's
+    passes over them cost about a sixth of the time. Reference counting
+    still frees everything; the collector runs again afterwards.
+    """
+    @functools.wraps(fn)
+    def wrapper(*args, **kwargs):
+        was = gc.isenabled()
+        gc.disable()
+        try:
+            return fn(*args, **kwargs)
+        finally:
+            if was:
+                gc.enable()
+    return wrapper
+
+
 class _Tri:
     """A planar triangulation with half-edges and vertex fans for walking."""
 
     def __init__(self, uv, faces):
         self.uv = np.asarray(uv, dtype=np.float64)
         self.faces = np.asarray(faces, dtype=np.int64)
-        self.P = [tuple(p) for p in self.uv.tolist()]
-        self.F = [tuple(f) for f in self.faces.tolist()]
+        self.P = list(map(tuple, self.uv.tolist()))
+        self.F = list(map(tuple, self.faces.tolist()))
         f = self.faces
         idx = np.tile(np.arange(len(f)), 3).tolist()
         u = np.concatenate([f[:, 0], f[:, 1], f[:, 2]]).tolist()
@@ -83,6 +107,15 @@ class _Tri:
         self.vface = vface
         self._nxt = nxt
         self._fans = {}
+        # undirected edges (sorted pairs u < w) and the faces left of u -> w and of w -> u
+        self.edges, eoh = unique_edges(f)
+        fwd = np.full(len(self.edges), -1, np.int64)
+        bwd = np.full(len(self.edges), -1, np.int64)
+        face = np.repeat(np.arange(len(f)), 3)
+        up = (f < np.roll(f, -1, axis=1)).ravel()
+        fwd[eoh.ravel()[up]] = face[up]
+        bwd[eoh.ravel()[~up]] = face[~up]
+        self.left, self.right = fwd, bwd
 
     def fan(self, v):
         """(neighbours, faces): neighbours counter-clockwise, faces[k] between k and k + 1."""
@@ -298,31 +331,83 @@ def _norm(loc):
     return ("e", min(loc[1], loc[2]), max(loc[1], loc[2])) if loc[0] == "e" else loc
 
 
+def _grid_hint(T, pts):
+    """A face of T that probably holds each point (float tests), or -1.
+
+    The faces are binned by their bounding boxes on a uniform grid; each
+    point takes, of the faces in its cell, the one it is deepest inside
+    (the largest of the smallest of its three edge determinants). A point
+    inside a face lies in its box, and rounding the cell index is monotonic,
+    so the face is among the candidates.
+    """
+    n = len(pts)
+    hint = np.full(n, -1, np.int64)
+    if not n or not len(T.faces):
+        return hint
+    uv, f = T.uv, T.faces
+    lo = np.minimum(uv.min(axis=0), pts.min(axis=0))
+    hi = np.maximum(uv.max(axis=0), pts.max(axis=0))
+    g = max(1, int(np.sqrt(len(f) / 2)))
+    scale = g / np.maximum(hi - lo, 1e-300)
+    tri = uv[f]
+    c0 = np.clip(np.floor((tri.min(axis=1) - lo) * scale), 0, g - 1).astype(np.int64)
+    c1 = np.clip(np.floor((tri.max(axis=1) - lo) * scale), 0, g - 1).astype(np.int64)
+    nx, ny = c1[:, 0] - c0[:, 0] + 1, c1[:, 1] - c0[:, 1] + 1
+    cnt = nx * ny
+    face = np.repeat(np.arange(len(f)), cnt)
+    k = np.arange(cnt.sum()) - np.repeat(np.cumsum(cnt) - cnt, cnt)
+    cell = (c0[face, 0] + k % nx[face]) * g + c0[face, 1] + k // nx[face]
+    order = np.argsort(cell, kind="stable")
+    cell, face = cell[order], face[order]
+    pc = np.clip(np.floor((pts - lo) * scale), 0, g - 1).astype(np.int64)
+    pcell = pc[:, 0] * g + pc[:, 1]
+    first = np.searchsorted(cell, pcell, side="left")
+    cnt = np.searchsorted(cell, pcell, side="right") - first
+    has = np.nonzero(cnt)[0]
+    cnt = cnt[has]
+    rows = np.repeat(np.arange(len(has)), cnt)
+    k = np.arange(cnt.sum()) - np.repeat(np.cumsum(cnt) - cnt, cnt)
+    cand = face[first[has][rows] + k]
+    q = pts[has][rows]
+    corner = tri[cand]
+    depth = None
+    for i in range(3):
+        a, b = corner[:, i], corner[:, (i + 1) % 3]
+        d = (b[:, 0] - a[:, 0]) * (q[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (q[:, 0] - a[:, 0])
+        depth = d if depth is None else np.minimum(depth, d)
+    starts = np.concatenate([[0], np.cumsum(cnt)[:-1]])
+    best = np.maximum.reduceat(depth, starts)
+    pick = np.nonzero(depth == best[rows])[0]
+    _, at = np.unique(rows[pick], return_index=True)  # the first deepest candidate
+    hint[has] = cand[pick[at]]
+    return hint
+
+
 def _locate_all(T, points, order):
     """Location in T of each point: a float hint checked exactly, else a walk.
 
-    matplotlib's trapezoid map proposes a face for every point at once; three
-    exact orientation tests accept it (inside, on an edge, or on a corner).
-    A point it misses or gets wrong (only when it is within rounding of an
-    edge) is located by walking from the previous hit.
+    A uniform grid proposes a face for every point at once (:func:`_grid_hint`);
+    three exact orientation tests accept it (inside, on an edge, or on a
+    corner). A point it misses or gets wrong (only when it is within rounding
+    of an edge) is located by walking from the previous point of ``order``.
     """
-    from matplotlib.tri import TrapezoidMapTriFinder, Triangulation
-
     pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-    locs = [None] * len(pts)
-    try:
-        finder = TrapezoidMapTriFinder(Triangulation(T.uv[:, 0], T.uv[:, 1], T.faces))
-        hint = np.asarray(finder(pts[:, 0], pts[:, 1]), np.int64)
-    except (ValueError, RuntimeError):  # matplotlib refuses the triangulation: walk all
-        hint = np.full(len(pts), -1, np.int64)
+    n = len(pts)
+    locs = [None] * n
+    hint = _grid_hint(T, pts)
     ok = hint >= 0
     # points on a vertex of T (the shared boundary): an exact coordinate match
-    at = {p: i for i, p in enumerate(T.P)}
-    for i, p in enumerate(points):
-        v = at.get(p)
-        if v is not None:
-            locs[i] = ("v", v)
-            ok[i] = False
+    key = T.uv[:, 0] + 1j * T.uv[:, 1]
+    by = np.argsort(key, kind="stable")
+    ks = key[by]
+    want = pts[:, 0] + 1j * pts[:, 1]
+    j = np.minimum(np.searchsorted(ks, want), max(len(ks) - 1, 0))
+    hit = np.nonzero(ks[j] == want)[0] if len(ks) else np.empty(0, np.int64)
+    # of equal keys the last vertex, as a dict of the coordinates would keep
+    last = np.minimum(np.searchsorted(ks, want[hit], side="right") - 1, len(ks) - 1)
+    for i, v in zip(hit.tolist(), by[last].tolist()):
+        locs[i] = ("v", v)
+    ok[hit] = False
     f = np.where(ok, hint, 0)
     c = T.faces[f]
     s = np.stack([orient2d(T.uv[c[:, k]], T.uv[c[:, (k + 1) % 3]], pts) for k in range(3)],
@@ -330,28 +415,33 @@ def _locate_all(T, points, order):
     ok &= (s >= 0).all(axis=1)
     zero = s == 0
     nz = zero.sum(axis=1)
-    for i in np.nonzero(ok)[0].tolist():
-        if nz[i] == 0:
-            locs[i] = ("f", int(f[i]))
-        elif nz[i] == 1:
+    inside = np.nonzero(ok & (nz == 0))[0]
+    for i, fi in zip(inside.tolist(), f[inside].tolist()):
+        locs[i] = ("f", fi)
+    for i in np.nonzero(ok & (nz > 0))[0].tolist():
+        if nz[i] == 1:
             k = int(np.argmax(zero[i]))
             locs[i] = ("e", int(c[i, k]), int(c[i, (k + 1) % 3]))
         else:  # two edges through the point: their shared corner
             k = [j for j in range(3) if zero[i, j] and zero[i, (j + 2) % 3]][0]
             locs[i] = ("v", int(c[i, k]))
-    start = 0
-    for i in order:
-        if locs[i] is not None:
-            loc = locs[i]
-            start = T.F[loc[1]][0] if loc[0] == "f" else loc[1]
-            continue
+    # the others: walked from the location of the point before them in ``order``
+    rank = np.empty(n, np.int64)
+    rank[np.asarray(order, np.int64)] = np.arange(n)
+    missing = [i for i in range(n) if locs[i] is None]
+    missing.sort(key=rank.__getitem__)
+    for i in missing:
+        r = int(rank[i])
+        start = 0
+        if r > 0:
+            prev = locs[order[r - 1]]
+            start = T.F[prev[1]][0] if prev[0] == "f" else prev[1]
         q = points[i]
         if T.P[start] == q:
             loc = ("v", start)
         else:
             _, _, loc = _walk(T, T.P[start], ("v", start), q)
         locs[i] = loc
-        start = T.F[loc[1]][0] if loc[0] == "f" else loc[1]
     return locs
 
 
@@ -455,20 +545,25 @@ def _triangulate_cells(pf, pg, ps, pt, uv, n_faces_b):
     n = len(uv)
     cell = pf * n_faces_b + pg
     comp = cell * n + ps
-    order = np.argsort(comp, kind="stable")
+    order = np.argsort(comp)  # the keys are distinct (checked below)
     comp_s = comp[order]
     if len(comp_s) > 1 and (np.diff(comp_s) == 0).any():
         k = order[np.nonzero(np.diff(comp_s) == 0)[0][0]]
         raise OverlayError(f"overlay: cell of faces {(int(pf[k]), int(pg[k]))} is not a simple "
                            "polygon (internal error)")
     want = cell * n + pt
-    j = np.searchsorted(comp_s, want)
-    j = np.minimum(j, len(comp_s) - 1)
-    if (comp_s[j] != want).any():
-        k = np.nonzero(comp_s[j] != want)[0][0]
+    # in a closed cell every piece's end starts exactly one piece: the ends, sorted, are the
+    # starts, sorted, and the k-th smallest end's successor is the k-th smallest start
+    by_end = np.argsort(want)
+    if np.array_equal(want[by_end], comp_s):
+        succ = np.empty(len(want), np.int64)
+        succ[by_end] = order  # piece index of the successor of each piece
+    else:
+        j = np.minimum(np.searchsorted(comp_s, want), len(comp_s) - 1)
+        k = np.nonzero(comp_s[j] != want)[0]
+        k = k[0] if len(k) else by_end[np.nonzero(np.diff(want[by_end]) == 0)[0][0]]
         raise OverlayError(f"overlay: cell of faces {(int(pf[k]), int(pg[k]))} does not close "
                            "(internal error)")
-    succ = order[j]  # piece index of the successor of each piece
     cell_s = cell[order]
     first = order[np.concatenate([[0], np.nonzero(np.diff(cell_s))[0] + 1])]
     size = np.diff(np.concatenate([np.nonzero(np.r_[True, np.diff(cell_s) != 0])[0],
@@ -485,15 +580,18 @@ def _triangulate_cells(pf, pg, ps, pt, uv, n_faces_b):
         if (succ[cur] != ring[0]).any():
             raise OverlayError("overlay: a cell is not one loop (internal error)")
         poly = ps[np.stack(ring, axis=1)]  # (G, m) vertex ids, counter-clockwise
-        p = uv[poly]
+        px = [uv[poly[:, i], 0] for i in range(m)]  # corner coordinates, one array each
+        py = [uv[poly[:, i], 1] for i in range(m)]
         best = np.full(len(poly), -np.inf)
         apex = np.zeros(len(poly), np.int64)
-        for k in range(m):
-            r = (np.arange(m) + k) % m
-            q = p[:, r]
-            a = q[:, 1:-1] - q[:, :1]
-            b = q[:, 2:] - q[:, :1]
-            worst = (a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]).min(axis=1)
+        for k in range(m):  # the fan from corner k: triangles (k, k + i, k + i + 1)
+            worst = None
+            for i in range(1, m - 1):
+                j, h = (k + i) % m, (k + i + 1) % m
+                ax, ay = px[j] - px[k], py[j] - py[k]
+                bx, by = px[h] - px[k], py[h] - py[k]
+                d = ax * by - ay * bx
+                worst = d if worst is None else np.minimum(worst, d)
             better = worst > best
             best[better] = worst[better]
             apex[better] = k
@@ -516,26 +614,15 @@ def _edge_index(edges, pairs, n):
         np.empty(0, np.int64)
 
 
-def _halfedge_faces(T, u, w):
-    """Vectorised ``T.he.get((u, w), -1)``."""
-    n = len(T.P)
-    if not hasattr(T, "_he_keys"):
-        hk = np.array([a * n + b for (a, b) in T.he], np.int64)
-        hf = np.array(list(T.he.values()), np.int64)
-        order = np.argsort(hk)
-        T._he_keys, T._he_faces = hk[order], hf[order]
-    k = u * n + w
-    i = np.minimum(np.searchsorted(T._he_keys, k), len(T._he_keys) - 1)
-    return np.where(T._he_keys[i] == k, T._he_faces[i], -1)
-
-
 def _edges_to_walk(A, B, a_edges, loc_a, loc_b):
-    """Edges of A that need a walk through B: an end not strictly inside a B
-    face, or a B vertex on the edge (which covers edges overlapping B edges);
-    the others meet B's edges only in proper crossings."""
+    """Edges of A that need a walk through B: an end on a B edge, both ends on
+    B vertices, or a B vertex on the edge (which covers edges overlapping B
+    edges); the others meet B's edges only in proper crossings (and, at an
+    end on a B vertex, in that vertex)."""
     na = len(A.P)
-    off_face = np.array([loc[0] != "f" for loc in loc_a])
-    walk = off_face[a_edges[:, 0]] | off_face[a_edges[:, 1]]
+    kind = np.fromiter(({"f": 0, "v": 1}.get(loc[0], 2) for loc in loc_a), np.int8, len(loc_a))
+    k0, k1 = kind[a_edges[:, 0]], kind[a_edges[:, 1]]
+    walk = (k0 == 2) | (k1 == 2) | ((k0 == 1) & (k1 == 1))
     on = [(min(loc[1], loc[2]), max(loc[1], loc[2])) for loc in loc_b if loc[0] == "e"]
     if on:
         walk[_edge_index(a_edges, np.array(on, np.int64), na)] = True
@@ -550,7 +637,8 @@ def _grid_crossings(A, B, a_edges, b_edges, same=None):
     they share a cell); four exact orientation tests decide each pair.
     ``same`` (Nb,) maps each B vertex to the A vertex at the same place, or
     -1: edges sharing an end cannot cross properly and are not tested.
-    Returns the sorted vertex pairs ``(K, 2)`` of the A and the B edges.
+    Returns the sorted vertex pairs ``(K, 2)`` of the A and the B edges, and
+    their rows ``(K,)`` in ``a_edges`` and ``b_edges``.
     """
     pa0, pa1 = A.uv[a_edges[:, 0]], A.uv[a_edges[:, 1]]
     pb0, pb1 = B.uv[b_edges[:, 0]], B.uv[b_edges[:, 1]]
@@ -560,8 +648,10 @@ def _grid_crossings(A, B, a_edges, b_edges, same=None):
     scale = g / np.maximum(hi - lo, 1e-300)
 
     def cells(p0, p1):
-        c0 = np.clip(np.floor((np.minimum(p0, p1) - lo) * scale), 0, g - 1).astype(np.int64)
-        c1 = np.clip(np.floor((np.maximum(p0, p1) - lo) * scale), 0, g - 1).astype(np.int64)
+        """Per edge its box and first cell (x, y), and its (cell, edge) entries by cell."""
+        blo, bhi = np.minimum(p0, p1), np.maximum(p0, p1)
+        c0 = np.clip(np.floor((blo - lo) * scale), 0, g - 1).astype(np.int64)
+        c1 = np.clip(np.floor((bhi - lo) * scale), 0, g - 1).astype(np.int64)
         nx, ny = c1[:, 0] - c0[:, 0] + 1, c1[:, 1] - c0[:, 1] + 1
         cnt = nx * ny
         edge = np.repeat(np.arange(len(p0)), cnt)
@@ -570,10 +660,11 @@ def _grid_crossings(A, B, a_edges, b_edges, same=None):
         cy = c0[edge, 1] + k // nx[edge]
         cell = cx * g + cy
         order = np.argsort(cell, kind="stable")
-        return cell[order], edge[order]
+        box = (blo[:, 0].copy(), blo[:, 1].copy(), bhi[:, 0].copy(), bhi[:, 1].copy())
+        return cell[order], edge[order], box, c0[:, 0].copy(), c0[:, 1].copy()
 
-    ca, ia = cells(pa0, pa1)
-    cb, ib = cells(pb0, pb1)
+    ca, ia, box_a, c0xa, c0ya = cells(pa0, pa1)
+    cb, ib, box_b, c0xb, c0yb = cells(pb0, pb1)
     # every A entry against every B entry of its cell
     lo_b = np.searchsorted(cb, ca, side="left")
     hi_b = np.searchsorted(cb, ca, side="right")
@@ -581,27 +672,37 @@ def _grid_crossings(A, B, a_edges, b_edges, same=None):
     rows = np.repeat(np.arange(len(ca)), cnt)
     k = np.arange(cnt.sum()) - np.repeat(np.cumsum(cnt) - cnt, cnt)
     ea, eb, cell = ia[rows], ib[lo_b[rows] + k], ca[rows]
-    # boxes must overlap (closed); a pair counts once, in the cell of its boxes' common
-    # lower-left corner; and no shared end
-    lo_a, lo_b_ = np.minimum(pa0[ea], pa1[ea]), np.minimum(pb0[eb], pb1[eb])
-    keep = ((lo_a <= np.maximum(pb0[eb], pb1[eb])).all(axis=1)
-            & (lo_b_ <= np.maximum(pa0[ea], pa1[ea])).all(axis=1))
-    corner = np.clip(np.floor((np.maximum(lo_a, lo_b_) - lo) * scale), 0, g - 1).astype(np.int64)
-    keep &= corner[:, 0] * g + corner[:, 1] == cell
-    if same is not None:
-        sb = same[b_edges[eb]]  # (P, 2) A vertex at each B end, or -1
-        av = a_edges[ea]
-        keep &= ~((sb[:, :, None] == av[:, None, :]) & (sb[:, :, None] >= 0)).any(axis=(1, 2))
+    # a pair counts once, in the cell of its boxes' common lower-left corner (floor and
+    # rounding are monotonic, so that cell is the larger of the two boxes' first cells);
+    # the boxes must overlap (closed); and no shared end
+    keep = (np.maximum(c0xa[ea], c0xb[eb]) * g + np.maximum(c0ya[ea], c0yb[eb])) == cell
     ea, eb = ea[keep], eb[keep]
-    o1 = orient2d(pa0[ea], pa1[ea], pb0[eb])
-    o2 = orient2d(pa0[ea], pa1[ea], pb1[eb])
-    o3 = orient2d(pb0[eb], pb1[eb], pa0[ea])
-    o4 = orient2d(pb0[eb], pb1[eb], pa1[ea])
-    cross = (o1.astype(np.int64) * o2 < 0) & (o3.astype(np.int64) * o4 < 0)
-    return a_edges[ea[cross]], b_edges[eb[cross]]
+    keep = ((box_a[0][ea] <= box_b[2][eb]) & (box_a[1][ea] <= box_b[3][eb])
+            & (box_b[0][eb] <= box_a[2][ea]) & (box_b[1][eb] <= box_a[3][ea]))
+    ea, eb = ea[keep], eb[keep]
+    if same is not None:
+        sb0, sb1 = same[b_edges[:, 0]], same[b_edges[:, 1]]  # A vertex at each B end, or -1
+        s0, s1 = sb0[eb], sb1[eb]
+        a0, a1 = a_edges[ea, 0], a_edges[ea, 1]
+        shared = (((s0 == a0) | (s0 == a1)) & (s0 >= 0)) | (((s1 == a0) | (s1 == a1)) & (s1 >= 0))
+        ea, eb = ea[~shared], eb[~shared]
+    # the B edge's ends on opposite sides of the A edge, then the A edge's of the B edge
+    xa0, ya0, xa1, ya1 = (np.ascontiguousarray(c) for c in (*pa0.T, *pa1.T))
+    xb0, yb0, xb1, yb1 = (np.ascontiguousarray(c) for c in (*pb0.T, *pb1.T))
+    A0, A1 = (xa0[ea], ya0[ea]), (xa1[ea], ya1[ea])
+    o1 = orient2d_xy(*A0, *A1, xb0[eb], yb0[eb])
+    o2 = orient2d_xy(*A0, *A1, xb1[eb], yb1[eb])
+    keep = o1.astype(np.int64) * o2 < 0
+    ea, eb = ea[keep], eb[keep]
+    B0, B1 = (xb0[eb], yb0[eb]), (xb1[eb], yb1[eb])
+    o3 = orient2d_xy(*B0, *B1, xa0[ea], ya0[ea])
+    o4 = orient2d_xy(*B0, *B1, xa1[ea], ya1[ea])
+    keep = o3.astype(np.int64) * o4 < 0
+    ea, eb = ea[keep], eb[keep]
+    return a_edges[ea], b_edges[eb], ea, eb
 
 
-def _edge_pieces(A, B, a_edges, walk, loc_a, ea, eb, cids, vid):
+def _edge_pieces(A, B, a_edges, walk, loc_a, ea, eb, cids, vid, e_all, eb_all):
     """Pieces of the edges of A that only cross B edges properly, without walking.
 
     (A and B stand for either mesh; ``vid`` maps A's vertices to supermesh ids.)
@@ -609,14 +710,14 @@ def _edge_pieces(A, B, a_edges, walk, loc_a, ea, eb, cids, vid):
     along it; the piece after a crossing lies in the B face on the
     side of the edge's far end. Each piece's face must be the face before
     the next crossing, and the first and last the faces holding the edge's
-    ends: an edge failing that (or with two crossings nearer than rounding)
-    is returned in ``failed`` and walked instead.
+    ends (at an end on a B vertex: a face around that vertex): an edge
+    failing that (or with two crossings nearer than rounding) is returned
+    in ``failed`` and walked instead. ``e_all``, ``eb_all``: the
+    rows of the crossings' edges in ``a_edges`` (A.edges) and B.edges.
     """
-    na = len(A.P)
     empty = np.empty(0, np.int64)
-    e_all = _edge_index(a_edges, ea, na)
     sel = np.nonzero(~walk[e_all])[0]
-    e, b0, b1, cid = e_all[sel], eb[sel, 0], eb[sel, 1], cids[sel]
+    e, b0, b1, cid, be = e_all[sel], eb[sel, 0], eb[sel, 1], cids[sel], eb_all[sel]
     p0, p1 = A.uv[a_edges[e, 0]], A.uv[a_edges[e, 1]]
     q0, q1 = B.uv[b0], B.uv[b1]
 
@@ -627,27 +728,48 @@ def _edge_pieces(A, B, a_edges, walk, loc_a, ea, eb, cids, vid):
     d0, d1 = det(q0, q1, p0), det(q0, q1, p1)
     t = d0 / (d0 - d1)
     order = np.lexsort((t, e))
-    e, b0, b1, cid, t = e[order], b0[order], b1[order], cid[order], t[order]
+    e, b0, b1, cid, t, be = e[order], b0[order], b1[order], cid[order], t[order], be[order]
     far = orient2d(B.uv[b0], B.uv[b1], A.uv[a_edges[e, 1]])  # exact: which side a1 is on
-    after = np.where(far > 0, _halfedge_faces(B, b0, b1), _halfedge_faces(B, b1, b0))
-    before = np.where(far > 0, _halfedge_faces(B, b1, b0), _halfedge_faces(B, b0, b1))
+    bl, br = B.left[be], B.right[be]  # the faces left of b0 -> b1 and of b1 -> b0
+    after = np.where(far > 0, bl, br)
+    before = np.where(far > 0, br, bl)
     edges = np.nonzero(~walk)[0]
-    start = np.array([loc_a[v][1] for v in a_edges[edges, 0].tolist()], np.int64)
-    stop = np.array([loc_a[v][1] for v in a_edges[edges, 1].tolist()], np.int64)
+    # the ends of these edges are inside B faces, ("f", face), or on B vertices, ("v", vertex)
+    loc_id = np.fromiter((loc[1] for loc in loc_a), np.int64, len(loc_a))
+    at_v = np.fromiter((loc[0] == "v" for loc in loc_a), bool, len(loc_a))
     start_of = np.full(len(a_edges), -1, np.int64)
     stop_of = np.full(len(a_edges), -1, np.int64)
-    start_of[edges], stop_of[edges] = start, stop
+    start_of[edges], stop_of[edges] = loc_id[a_edges[edges, 0]], loc_id[a_edges[edges, 1]]
+    start_v = np.zeros(len(a_edges), bool)
+    stop_v = np.zeros(len(a_edges), bool)
+    start_v[edges], stop_v[edges] = at_v[a_edges[edges, 0]], at_v[a_edges[edges, 1]]
+
+    def holds(face, vertex, on_vertex):
+        """Whether ``face`` is the end's face (or a face around the end's vertex)."""
+        corner = B.faces[np.maximum(face, 0)]
+        around = (face >= 0) & (corner == vertex[:, None]).any(axis=1)
+        return np.where(on_vertex, around, face == vertex)
+
     count = np.bincount(e, minlength=len(a_edges))
     first = np.r_[True, e[1:] != e[:-1]] if len(e) else np.empty(0, bool)
     last = np.r_[e[1:] != e[:-1], True] if len(e) else np.empty(0, bool)
     prev_after = np.r_[-2, after[:-1]]
-    ok = np.where(first, before == start_of[e], before == prev_after)
-    ok &= np.where(last, after == stop_of[e], True)
+    ok = np.where(first, holds(before, start_of[e], start_v[e]), before == prev_after)
+    ok &= np.where(last, holds(after, stop_of[e], stop_v[e]), True)
     close = ~first & (np.abs(t - np.r_[0.0, t[:-1]]) <= 1e-12)
     close |= ~((t > 0) & (t < 1))  # rounding put a crossing off its edge (or t is NaN)
     bad_edges = np.unique(e[~ok | close])
     no_cross = edges[count[edges] == 0]
-    bad_edges = np.union1d(bad_edges, no_cross[start_of[no_cross] != stop_of[no_cross]])
+    # no crossing: one face holds both ends (at most one of them is on a B vertex)
+    one_face = np.where(start_v[no_cross], stop_of[no_cross], start_of[no_cross])
+    bad_edges = np.union1d(bad_edges, no_cross[~holds(
+        one_face, np.where(start_v[no_cross], start_of[no_cross], stop_of[no_cross]),
+        start_v[no_cross] | stop_v[no_cross])])
+    # the face of each edge's first piece
+    first_face = start_of.copy()
+    first_face[no_cross] = one_face
+    on_v = np.nonzero(first & start_v[e])[0]
+    first_face[e[on_v]] = before[on_v]
     if len(bad_edges):
         keep = ~np.isin(e, bad_edges)
         e, cid, after = e[keep], cid[keep], after[keep]
@@ -664,7 +786,7 @@ def _edge_pieces(A, B, a_edges, walk, loc_a, ea, eb, cids, vid):
     lab = np.empty(pos[-1], np.int64)  # face of the piece starting at each point
     pts[pos[:-1]] = vid[a_edges[good, 0]]  # supermesh ids of the edge's ends
     pts[pos[1:] - 1] = vid[a_edges[good, 1]]
-    lab[pos[:-1]] = start_of[good]
+    lab[pos[:-1]] = first_face[good]
     lab[pos[1:] - 1] = -1
     if len(e):
         r = row_of[e]
@@ -677,12 +799,43 @@ def _edge_pieces(A, B, a_edges, walk, loc_a, ea, eb, cids, vid):
     s_idx = np.nonzero(piece)[0]
     s, t_, g = pts[s_idx], pts[s_idx + 1], lab[s_idx]
     owner = np.repeat(good, n_pts - 1)
-    fl = _halfedge_faces(A, a_edges[owner, 0], a_edges[owner, 1])
-    fr = _halfedge_faces(A, a_edges[owner, 1], a_edges[owner, 0])
+    fl, fr = A.left[owner], A.right[owner]
     return ((np.concatenate([fl, fr]), np.concatenate([g, g]), np.concatenate([s, t_]),
              np.concatenate([t_, s])), bad_edges)  # (A faces, B faces, from, to)
 
 
+def _shared_edges(A, B, loc_a, idb):
+    """Edges that are in both meshes (both ends on shared vertices): one piece each.
+
+    ``loc_a``: each A vertex's location in B; ``idb``: each B vertex's
+    supermesh id (an A vertex's id when it lies on one). Returns the masks of
+    such A and B edges and their pieces (A faces, B faces, from, to), made on
+    the A side, as a walk of the A edge would make them.
+    """
+    na, nb = len(A.P), len(B.P)
+    a_at = np.fromiter((loc[1] if loc[0] == "v" else -1 for loc in loc_a), np.int64, na)
+    u, w = a_at[A.edges[:, 0]], a_at[A.edges[:, 1]]
+    cand = np.nonzero((u >= 0) & (w >= 0))[0]
+    lo, hi = np.minimum(u[cand], w[cand]), np.maximum(u[cand], w[cand])
+    key = B.edges[:, 0] * nb + B.edges[:, 1]
+    j = np.minimum(np.searchsorted(key, lo * nb + hi), len(key) - 1)
+    hit = key[j] == lo * nb + hi
+    ea, eb = cand[hit], j[hit]
+    shared_a = np.zeros(len(A.edges), bool)
+    shared_b = np.zeros(len(B.edges), bool)
+    shared_a[ea], shared_b[eb] = True, True
+    forward = u[ea] < w[ea]  # B's edge runs the same way as A's (u < w)
+    gl = np.where(forward, B.left[eb], B.right[eb])  # the B face left of the A edge
+    gr = np.where(forward, B.right[eb], B.left[eb])
+    fl, fr = A.left[ea], A.right[ea]
+    s, t = A.edges[ea, 0], A.edges[ea, 1]
+    if len(eb) and not (np.minimum(idb[B.edges[eb, 0]], idb[B.edges[eb, 1]]) == s).all():
+        raise OverlayError("overlay: a shared edge's ends disagree (internal error)")
+    return shared_a, shared_b, (np.concatenate([fl, fr]), np.concatenate([gl, gr]),
+                                np.concatenate([s, t]), np.concatenate([t, s]))
+
+
+@_no_gc
 def overlay_triangulations(uv_a, faces_a, uv_b, faces_b, walk=False) -> PlanarOverlay:
     """Overlay two counter-clockwise planar triangulations of the same polygon.
 
@@ -699,9 +852,10 @@ def overlay_triangulations(uv_a, faces_a, uv_b, faces_b, walk=False) -> PlanarOv
         Walk every edge of both meshes through the other (the thesis's 4.2.2
         as written). Default: find the proper crossings of all edge pairs on
         a uniform grid with exact tests, order them along each edge, and walk
-        only the edges with degenerate contacts (an end on an edge or vertex
-        of the other mesh, a vertex of the other on the edge); the result is
-        the same supermesh, several times faster.
+        only the edges with degenerate contacts (an end on an edge of the
+        other mesh, both ends on its vertices but not an edge of it, a vertex
+        of the other on the edge); the result is the same supermesh, several
+        times faster.
 
     Returns
     -------
@@ -747,8 +901,7 @@ def overlay_triangulations(uv_a, faces_a, uv_b, faces_b, walk=False) -> PlanarOv
     n_vert = nxt
     # the pieces of the merged planar graph, directed, with the cell (A face, B face) on the left
     PF, PG, PS, PT = [], [], [], []
-    a_edges = unique_edges(A.faces)[0]
-    b_edges = unique_edges(B.faces)[0]
+    a_edges, b_edges = A.edges, B.edges
     empty = (np.empty(0, np.int64),) * 4
     walk_a = np.ones(len(a_edges), bool) if walk else _edges_to_walk(A, B, a_edges, loc_a, loc_b)
     if walk:
@@ -757,22 +910,26 @@ def overlay_triangulations(uv_a, faces_a, uv_b, faces_b, walk=False) -> PlanarOv
         pieces_b = empty
     else:
         idb_arr = np.array(idb, np.int64)
-        ea, eb = _grid_crossings(A, B, a_edges, b_edges, np.where(idb_arr < na, idb_arr, -1))
+        ea, eb, ia, ib = _grid_crossings(A, B, a_edges, b_edges,
+                                         np.where(idb_arr < na, idb_arr, -1))
         cids = np.arange(n_vert, n_vert + len(ea))
         n_vert += len(ea)
         walk_b = _edges_to_walk(B, A, b_edges, loc_b, loc_a)
-        pieces_b, failed = _edge_pieces(B, A, b_edges, walk_b, loc_b, eb, ea, cids,
-                                        np.array(idb, np.int64))
+        shared_a, shared_b, pieces_shared = _shared_edges(A, B, loc_a, idb_arr)
+        pieces_b, failed = _edge_pieces(B, A, b_edges, walk_b | shared_b, loc_b, eb, ea, cids,
+                                        idb_arr, ib, ia)
         walk_b[failed] = True
-        pieces_a, failed = _edge_pieces(A, B, a_edges, walk_a, loc_a, ea, eb, cids,
-                                        np.arange(na))
+        walk_b &= ~shared_b
+        pieces_a, failed = _edge_pieces(A, B, a_edges, walk_a | shared_a, loc_a, ea, eb, cids,
+                                        np.arange(na), ia, ib)
         walk_a[failed] = True
+        walk_a &= ~shared_a
+        pieces_a = tuple(np.concatenate(x) for x in zip(pieces_a, pieces_shared))
         # the walks look their crossings up by edge pair: only those edges' crossings
-        ia, ib = _edge_index(a_edges, ea, na), _edge_index(b_edges, eb, nb)
         sel = np.nonzero(walk_a[ia] | walk_b[ib])[0]
         cross_id = dict(zip(zip(map(tuple, ea[sel].tolist()), map(tuple, eb[sel].tolist())),
                             cids[sel].tolist()))
-        n_on_b = np.bincount(_edge_index(b_edges, eb, nb), minlength=len(b_edges))
+        n_on_b = np.bincount(ib, minlength=len(b_edges))
 
     # edge insertion by walking (4.2.2): the target edges with degenerate contacts (or all)
     for e in np.nonzero(walk_b)[0].tolist():
@@ -1035,13 +1192,14 @@ def _split_boundary(V, F, loop, own, inserts):
             comb_w.append((1 - lam, lam, 0.0))
         new_ids[(u, w)] = ids
     # faces: a fan on one split edge, a centroid fan on two or three
-    F2 = [tuple(f) for f in F.tolist()]
+    F2 = F.tolist()
     origin = list(range(len(F)))
-    touched = {}
-    for fi, f in enumerate(F.tolist()):
-        for c in range(3):
-            if (f[c], f[(c + 1) % 3]) in new_ids:
-                touched.setdefault(fi, []).append(c)
+    touched = {}  # face -> its corners c whose edge c -> c + 1 is split, faces in order
+    if new_ids:
+        split = np.array([u * n + w for u, w in new_ids], np.int64)
+        he = (F * n + np.roll(F, -1, axis=1)).ravel()
+        for h in np.nonzero(np.isin(he, split))[0].tolist():
+            touched.setdefault(h // 3, []).append(h % 3)
     for fi, cs in touched.items():
         f = F2[fi]
         if len(cs) == 1:
@@ -1079,10 +1237,23 @@ def _split_boundary(V, F, loop, own, inserts):
             np.array(loop2, np.int64), np.array(glob2))
 
 
-def _bary_in(ids, w, corners):
-    """Barycentric coordinates w.r.t. ``corners`` (K, 3) of points sum(w * V[ids])."""
-    bary = (w[:, None, :] * (ids[:, None, :] == corners[:, :, None])).sum(axis=2)
-    off = np.abs(bary.sum(axis=1) - 1.0)
+def _bary_in(ids, w, corners, rows=None, corner_rows=None):
+    """Barycentric coordinates w.r.t. ``corners`` (K, 3) of points sum(w * V[ids]).
+
+    With ``rows`` (``corner_rows``), the points are ``ids[rows], w[rows]``
+    (the corners ``corners[corner_rows]``), gathered column by column.
+    """
+    def cols(table, sel):
+        return [table[:, r] if sel is None else np.ascontiguousarray(table[:, r])[sel]
+                for r in range(3)]
+
+    i0, i1, i2 = cols(ids, rows)
+    w0, w1, w2 = cols(w, rows)
+    bary = np.empty((len(i0), 3))
+    for c, col in enumerate(cols(corners, corner_rows)):
+        # the same sums as (w * (ids == corner)).sum(), term by term
+        bary[:, c] = (w0 * (i0 == col) + w1 * (i1 == col)) + w2 * (i2 == col)
+    off = np.abs((bary[:, 0] + bary[:, 1]) + bary[:, 2] - 1.0)
     if (off > 1e-9).any():
         raise OverlayError("overlay: a supermesh vertex is not on the face it maps to "
                            "(internal error)")
@@ -1118,6 +1289,39 @@ def _snap_vertices(uv_a, uv_b, faces_b):
         near = np.setdiff1d(near, undo)
 
 
+def _on_input(faces, ids, w, comb_ids, comb_w, V2, F2, fmap_split, origin, F):
+    """Points, face maps and barycentric coordinates on one input mesh.
+
+    ``faces``: the supermesh's; ``ids, w``: each supermesh vertex in the split
+    mesh (V2, F2), whose vertices are exact combinations (comb_ids, comb_w)
+    of the input's; ``fmap_split``: each supermesh face's split face, and
+    ``origin`` each split face's input face (F).
+    """
+    n = len(ids)
+    # V2 rows lie on the input surface
+    points = (w[:, 0, None] * V2[ids[:, 0]] + w[:, 1, None] * V2[ids[:, 1]]) \
+        + w[:, 2, None] * V2[ids[:, 2]]
+    # each split face's corners in barycentric coordinates of its input face
+    m_split = _bary_in(comb_ids[F2].reshape(-1, 3), comb_w[F2].reshape(-1, 3),
+                       np.repeat(F[origin], 3, axis=0)).reshape(-1, 3, 3)
+    face = origin[fmap_split]  # per supermesh face, the input face
+    cids = faces.ravel()
+    csf = np.repeat(fmap_split, 3)
+    cbary = _bary_in(ids, w, F2, cids, csf)
+    # most split faces are input faces, corner for corner: their matrix is the identity,
+    # and b @ I is b exactly; only the others are multiplied out
+    other = ~(m_split == np.eye(3)).all(axis=(1, 2))
+    sel = np.nonzero(other[csf])[0]
+    cbary[sel] = np.einsum("kr,krc->kc", cbary[sel], m_split[csf[sel]])
+    # each vertex takes the place of one of its corners (the last one listed)
+    corner = np.full(n, -1, np.int64)
+    corner[cids] = np.arange(len(cids))
+    if (corner < 0).any():
+        raise OverlayError("overlay: a supermesh vertex is on no face (internal error)")
+    vsf = csf[corner]
+    return points, face, origin[vsf], cbary[corner], cbary.reshape(-1, 3, 3)
+
+
 def _checked(role, mesh):
     try:
         return check_disc(mesh)
@@ -1125,6 +1329,7 @@ def _checked(role, mesh):
         raise InvalidMeshError(f"{role} {err}") from err
 
 
+@_no_gc
 def supermesh(source, target, anchor=None, weights="mean-value", walk=False) -> Supermesh:
     """Merge the topologies of two disc meshes (thesis chapter 4).
 
@@ -1190,32 +1395,10 @@ def supermesh(source, target, anchor=None, weights="mean-value", walk=False) -> 
     uv_b = _snap_vertices(uv_a, uv_b, Fb)
     ov = overlay_triangulations(uv_a, Fa, uv_b, Fb, walk=walk)
 
-    def side(ids, w, comb_ids, comb_w, V2, F2, fmap_split, origin, F):
-        """Points, face maps and barycentric coordinates on one input mesh.
-
-        ``ids, w``: each supermesh vertex in the split mesh (V2, F2); the split
-        mesh's vertices are exact combinations (comb_ids, comb_w) of the input's.
-        """
-        n = len(ids)
-        points = (w[:, :, None] * V2[ids]).sum(axis=1)  # V2 rows lie on the input surface
-        # each split face's corners in barycentric coordinates of its input face
-        m_split = _bary_in(comb_ids[F2].reshape(-1, 3), comb_w[F2].reshape(-1, 3),
-                           np.repeat(F[origin], 3, axis=0)).reshape(-1, 3, 3)
-        face = origin[fmap_split]  # per supermesh face, the input face
-        vsf = np.full(n, -1, np.int64)
-        vsf[ov.faces.ravel()] = np.repeat(fmap_split, 3)
-        if (vsf < 0).any():
-            raise OverlayError("overlay: a supermesh vertex is on no face (internal error)")
-        vbary = np.einsum("kr,krc->kc", _bary_in(ids, w, F2[vsf]), m_split[vsf])
-        cids = ov.faces.ravel()
-        csf = np.repeat(fmap_split, 3)
-        cbary = np.einsum("kr,krc->kc", _bary_in(ids[cids], w[cids], F2[csf]), m_split[csf])
-        return points, face, origin[vsf], vbary, cbary.reshape(-1, 3, 3)
-
-    pa, fa_map, vfa, vba, cba = side(ov.a_ids, ov.a_weights, ci_a, cw_a, Va, Fa, ov.face_a,
-                                     orig_a, da.faces)
-    pb, fb_map, vfb, vbb, cbb = side(ov.b_ids, ov.b_weights, ci_b, cw_b, Vb, Fb, ov.face_b,
-                                     orig_b, db.faces)
+    pa, fa_map, vfa, vba, cba = _on_input(ov.faces, ov.a_ids, ov.a_weights, ci_a, cw_a, Va, Fa,
+                                          ov.face_a, orig_a, da.faces)
+    pb, fb_map, vfb, vbb, cbb = _on_input(ov.faces, ov.b_ids, ov.b_weights, ci_b, cw_b, Vb, Fb,
+                                          ov.face_b, orig_b, db.faces)
     na, nb = len(da.vertices), len(db.vertices)
     sv = np.where((ov.a_vertex >= 0) & (ov.a_vertex < na), ov.a_vertex, -1)
     tv = np.where((ov.b_vertex >= 0) & (ov.b_vertex < nb), ov.b_vertex, -1)

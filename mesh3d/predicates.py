@@ -14,14 +14,15 @@ exactly in integer arithmetic (every finite float is an integer
 multiple of 2**-1074). The filter decides almost every call; the fallback runs only for
 (nearly) collinear triples, where a float sign would be a guess.
 
-Two front ends: :func:`orient` for one triple of ``(x, y)`` tuples (pure
-Python, used by the walks of :mod:`mesh3d.overlay`) and :func:`orient2d`
-vectorised over arrays.
+Three front ends: :func:`orient` for one triple of ``(x, y)`` tuples (pure
+Python, used by the walks of :mod:`mesh3d.overlay`), :func:`orient2d`
+vectorised over arrays of points and :func:`orient2d_xy` over arrays of
+coordinates.
 """
 
 import numpy as np
 
-__all__ = ["orient", "orient2d"]
+__all__ = ["orient", "orient2d", "orient2d_xy"]
 
 _EPS = 2.0 ** -53
 #: Shewchuk's bound for the float determinant (relative to |detleft| + |detright|).
@@ -103,4 +104,37 @@ def orient2d(a, b, c) -> np.ndarray:
     if unsure.any():
         rows = np.column_stack([a[unsure], b[unsure], c[unsure]]).tolist()
         out[unsure] = [_orient_exact(*r) for r in rows]
+    return out
+
+
+def orient2d_xy(ax, ay, bx, by, cx, cy) -> np.ndarray:
+    """:func:`orient2d` of points given by coordinate arrays (no (..., 2) stacking).
+
+    Parameters
+    ----------
+    ax, ay, bx, by, cx, cy : (K,) float64 arrays
+        Finite.
+
+    Returns
+    -------
+    (K,) int8
+
+    Examples
+    --------
+    >>> ax, ay = np.array([0, 0.1]), np.array([0, 0.1])
+    >>> bx, by = np.array([1, 0.2]), np.array([0, 0.2])
+    >>> cx, cy = np.array([0, 0.3]), np.array([1, 0.3])
+    >>> orient2d_xy(ax, ay, bx, by, cx, cy).tolist()
+    [1, 0]
+    """
+    with np.errstate(all="ignore"):  # overflow gives inf or NaN: not trusted, decided exactly
+        detleft = (ax - cx) * (by - cy)
+        detright = (ay - cy) * (bx - cx)
+        det = detleft - detright
+        unsure = ~(np.abs(det) > CCW_ERRBOUND_A * (np.abs(detleft) + np.abs(detright)))
+        out = np.sign(det).astype(np.int8)
+    if unsure.any():
+        k = np.nonzero(unsure)[0]
+        rows = np.column_stack([ax[k], ay[k], bx[k], by[k], cx[k], cy[k]]).tolist()
+        out[k] = [_orient_exact(*r) for r in rows]
     return out

@@ -10,7 +10,7 @@ from scipy.spatial import Delaunay
 from mesh3d.errors import InvalidMeshError, OverlayError
 from mesh3d.mesh import boundary_loop, check_disc, euler_characteristic, unique_edges
 from mesh3d.overlay import overlay_triangulations, supermesh
-from mesh3d.predicates import orient2d
+from mesh3d.predicates import orient2d, orient2d_xy
 
 from ..conftest import delaunay_disc
 
@@ -259,6 +259,8 @@ def test_orient_is_exact_near_a_line(coords, s, ulps):
     want = _orient_reference(a, b, c)
     assert orient(a, b, c) == want
     assert orient2d(np.array([a]), np.array([b]), np.array([c])).tolist() == [want]
+    xy = [np.array([v]) for v in (*a, *b, *c)]
+    assert orient2d_xy(*xy).tolist() == [want]
 
 
 def test_a_vertex_an_ulp_beside_an_edge():
@@ -288,19 +290,11 @@ def test_clockwise_input_is_refused():
 
 def test_point_location_by_walking_alone(monkeypatch):
     """Without the float hint every vertex is found by walking: the same supermesh."""
-    import matplotlib.tri
+    import mesh3d.overlay
 
     A, B = delaunay_disc(21), delaunay_disc(22, n_inner=50)
     want = supermesh(A, B)
-
-    class Blind:
-        def __init__(self, triangulation):
-            pass
-
-        def __call__(self, x, y):
-            return np.full(len(x), -1)
-
-    monkeypatch.setattr(matplotlib.tri, "TrapezoidMapTriFinder", Blind)
+    monkeypatch.setattr(mesh3d.overlay, "_grid_hint", lambda T, pts: np.full(len(pts), -1))
     got = supermesh(A, B)
     np.testing.assert_array_equal(got.faces, want.faces)
     np.testing.assert_array_equal(got.uv, want.uv)
@@ -318,6 +312,24 @@ def polygon_disc(seed, n_boundary=16, n_inner=60):
     F = Delaunay(p).simplices
     F = np.where((areas2(p, F) < 0)[:, None], F[:, ::-1], F)
     return p, F
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_the_grid_hint_finds_the_face_of_every_inner_point(seed):
+    """The float hint of point location: the face holding a point strictly inside one."""
+    from mesh3d.overlay import _grid_hint, _Tri
+
+    uv, F = polygon_disc(seed, n_inner=200)
+    pts = np.random.default_rng(seed).uniform(-1, 1, (2000, 2))
+    T = _Tri(uv, F)
+    hint = _grid_hint(T, pts)
+    s = np.stack([orient2d(uv[F[:, k]][None], uv[F[:, (k + 1) % 3]][None], pts[:, None])
+                  for k in range(3)])  # (3, points, faces)
+    inside = (s > 0).all(axis=0)
+    holder = np.where(inside.any(axis=1), inside.argmax(axis=1), -1)
+    strict = holder >= 0
+    assert strict.sum() > 1000
+    np.testing.assert_array_equal(hint[strict], holder[strict])
 
 
 @pytest.mark.parametrize("case", ["random", "grids", "refined"])
@@ -343,6 +355,9 @@ def test_walking_every_edge_gives_the_same_supermesh(case):
     assert_overlay(fast, uv_a, F_a, uv_b, F_b)
     n_edges = len(unique_edges(F_a)[0]) + len(unique_edges(F_b)[0])
     assert slow.n_walked == n_edges
-    if case == "random":  # only the edges at the shared boundary vertices (0..15) are walked
-        at_boundary = sum(int((unique_edges(F)[0] < 16).any(axis=1).sum()) for F in (F_a, F_b))
-        assert fast.n_walked == at_boundary
+    if case == "random":
+        # only the edges between shared boundary vertices (0..15) that the other mesh lacks
+        # are walked (an edge of both meshes is one piece)
+        ea, eb = (set(map(tuple, unique_edges(F)[0].tolist())) for F in (F_a, F_b))
+        chords = [e for e in ea ^ eb if max(e) < 16]
+        assert fast.n_walked == len(chords)

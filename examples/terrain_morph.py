@@ -6,7 +6,7 @@ morphed; the result is written as a glTF file with a morph target (open it in
 Blender: one shape key), a PNG filmstrip and a GIF, with face colours by
 height carried over by the face maps.
 
-Run ``python examples/supermesh_terrain.py [OUT_DIR] [CELLS]``; it writes
+Run ``python examples/terrain_morph.py [OUT_DIR] [CELLS]``; it writes
 ``OUT_DIR/terrain_morph.glb``, ``.png`` and ``.gif`` (default ``out/``, 40
 cells across) and prints the sizes.
 """
