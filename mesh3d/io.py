@@ -196,7 +196,7 @@ def _draw(ax, m, t, box):
     c = attrs.get("color")
     if c is not None and c.ndim == 3 and c.shape[2] in (3, 4):
         base = np.ones((len(m.faces), 4))
-        base[:, :c.shape[2]] = c.mean(axis=1)[:, :4]
+        base[:, :c.shape[2]] = np.clip(c.mean(axis=1)[:, :4], 0.0, 1.0)  # rounding can pass 1
     ax.add_collection3d(Poly3DCollection(p[m.faces], facecolors=_shade(m.normals(t), m.faces, base),
                                          edgecolors="none"))
     lo, hi = box
