@@ -38,7 +38,10 @@ MODULES = {
     "growing": ("growmorph/core_increment/growing.py", ["tests/growmorph/test_growing.py"]),
     "merge": ("growmorph/core_increment/merger.py", ["tests/growmorph/test_merge.py",
                                                     "tests/growmorph/test_core_increment.py"]),
-    "geometry": ("growmorph/geometry.py", ["tests/growmorph/test_geometry.py"]),
+    "geometry": ("growmorph/geometry.py", ["tests/growmorph/test_geometry.py",
+                                           "tests/growmorph/test_certificate.py",
+                                           "tests/growmorph/test_shapes.py",
+                                           "tests/growmorph/baselines"]),
     "metrics": ("growmorph/study/metrics.py", ["tests/growmorph/study"]),
     "svg_in": ("growmorph/io/svg_in.py", ["tests/growmorph/io/test_svg_in.py"]),
 }

@@ -97,3 +97,42 @@ def test_thin_shapes_are_fine_and_one_piece_is_a_polygon():
     assert len(as_ring(MultiPolygon([Polygon([[0, 0], [1, 0], [1, 1]])]))) == 3
     with pytest.raises(InvalidShapeError, match="multipolygon is empty"):
         as_ring(MultiPolygon())
+
+
+def test_box_pairs_are_exactly_the_boxes_that_meet():
+    from growmorph.geometry import box_pairs
+
+    rng = np.random.default_rng(11)
+    for trial in range(60):
+        na, nb = rng.integers(0, 30, 2)
+        alo = np.round(rng.uniform(0, 10, (na, 2)), 1)  # ties and touching on purpose
+        ahi = alo + np.round(rng.uniform(0, 3, (na, 2)), 1)
+        blo = np.round(rng.uniform(0, 10, (nb, 2)), 1)
+        bhi = blo + np.round(rng.uniform(0, 3, (nb, 2)), 1)
+        i, j = box_pairs(alo, ahi, blo, bhi)
+        got = list(zip(i.tolist(), j.tolist()))
+        want = {(x, y) for x in range(na) for y in range(nb)
+                if alo[x, 0] <= bhi[y, 0] and blo[y, 0] <= ahi[x, 0]
+                and alo[x, 1] <= bhi[y, 1] and blo[y, 1] <= ahi[x, 1]}
+        assert len(got) == len(set(got)) and set(got) == want, trial
+
+
+@pytest.mark.parametrize("bad, match", [
+    ([[0, 0], [1, 0]], r"^source: a polygon needs at least 3 distinct vertices, 2 provided$"),
+    ([[0, 0], [1, 0], [float("nan"), 1]], r"^source: vertex 2 is not finite"),
+    ([[[0, 0]]], r"^source: expected a 2-d \(N, 2\) array, got ndim=3$"),
+    ([[0, 0, 0], [1, 0, 0], [0, 1, 0]], r"^source: expected shape \(N, 2\), got \(3, 3\)$"),
+])
+def test_shape_errors_name_the_shape_and_the_fault(bad, match):
+    with pytest.raises(InvalidShapeError, match=match):
+        as_ring(bad, "source")
+
+
+def test_as_ring_normalises_without_touching_the_input():
+    ring = np.array([[0, 0], [0, 1], [1, 1], [1, 0], [0, 0]], float)  # clockwise, closed
+    before = ring.copy()
+    out = as_ring(ring)
+    np.testing.assert_array_equal(ring, before)
+    assert len(out) == 4 and signed_area(out) > 0
+    dup = np.array([[0, 0], [1, 0], [1, 0], [1, 1]], float)  # a repeated vertex
+    assert len(as_ring(dup)) == 3
