@@ -5,6 +5,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import shapely
+from hypothesis import assume
 from hypothesis import strategies as st
 from shapely.geometry import Polygon
 
@@ -101,10 +102,10 @@ def delaunay_disc(seed, n_boundary=12, n_inner=40, height=0.5, jitter=0.2,
 
 
 @st.composite
-def overlapping_polygons(draw, wobble=False):
-    """Hypothesis: two polygons that may overlap, star-shaped (jittered angles and radii)
-    or, with ``wobble``, also circles with jittered vertices that need not be star-shaped.
-    The caller keeps the valid, overlapping ones (``assume``)."""
+def overlapping_polygons(draw, wobble=False, min_overlap=1e-3):
+    """Hypothesis: two valid polygons overlapping by more than ``min_overlap``, star-shaped
+    (jittered angles and radii) or, with ``wobble``, also circles with jittered vertices
+    that need not be star-shaped."""
     def one(prefix):
         n = draw(st.integers(3, 16 if wobble else 14), label=f"{prefix}n")
         radii = draw(st.lists(st.floats(0.3, 1.5), min_size=n, max_size=n), label=f"{prefix}r")
@@ -117,4 +118,18 @@ def overlapping_polygons(draw, wobble=False):
         return ring
     a = one("a")
     b = one("b") + [draw(st.floats(-1.2, 1.2)), draw(st.floats(-1.2, 1.2))]
+    pa, pb = Polygon(a), Polygon(b)
+    assume(pa.is_valid and pb.is_valid and pa.intersection(pb).area > min_overlap)
     return a, b
+
+
+def grid_mesh(n=4, m=None):
+    """A flat (n x m)-cell grid of the unit rectangle, counter-clockwise triangles seen from +z."""
+    m = n if m is None else m
+    xs, ys = np.meshgrid(np.linspace(0, 1, n + 1), np.linspace(0, 1, m + 1))
+    V = np.column_stack([xs.ravel(), ys.ravel(), np.zeros(xs.size)])
+    j, i = np.divmod(np.arange(n * m), n)
+    a = j * (n + 1) + i
+    F = np.stack([np.column_stack([a, a + 1, a + n + 2]),
+                  np.column_stack([a, a + n + 2, a + n + 1])], axis=1).reshape(-1, 3)
+    return V, F.astype(np.int64)

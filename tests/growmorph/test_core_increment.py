@@ -4,7 +4,7 @@ import itertools
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from shapely.geometry import Polygon
 
@@ -196,11 +196,10 @@ def test_dev_corpus_auto_sample(dev_pairs):
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(overlapping_polygons(), st.sampled_from(["perimeter", "half-line", "projection"]),
+@given(overlapping_polygons(min_overlap=1e-6),
+       st.sampled_from(["perimeter", "half-line", "projection"]),
        st.sampled_from(["simultaneous", "sequential"]))
 def test_property_random_overlapping_polygons(pair, method, schedule):
     a, b = pair
-    pa, pb = Polygon(a), Polygon(b)
-    assume(pa.is_valid and pb.is_valid and pa.intersection(pb).area > 1e-6)
     m = growmorph.morph(a, b, method=method, schedule=schedule)
     assert_contract(m, a, b)

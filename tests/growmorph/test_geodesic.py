@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, given, settings
 from shapely.geometry import Point, Polygon
 
 import growmorph
@@ -125,8 +125,6 @@ def test_growing_from_nothing_keeps_every_c0_vertex():
 @given(overlapping_polygons(wobble=True))
 def test_property_geodesic_endpoints_are_exact_and_its_certificate_is_sound(pair):
     a, b = pair
-    pa, pb = Polygon(a), Polygon(b)
-    assume(pa.is_valid and pb.is_valid and pa.intersection(pb).area > 1e-3)
     m = growmorph.morph(a, b, method="geodesic")
     frames = m.frames(101)
     assert region_error(frames[0], a) < 1e-9
@@ -141,8 +139,6 @@ def test_property_geodesic_endpoints_are_exact_and_its_certificate_is_sound(pair
 @given(overlapping_polygons(wobble=True))
 def test_property_the_default_morph_is_valid_whenever_it_says_so(pair):
     a, b = pair
-    pa, pb = Polygon(a), Polygon(b)
-    assume(pa.is_valid and pb.is_valid and pa.intersection(pb).area > 1e-3)
     m = growmorph.morph(a, b)
     frames = m.frames(201)
     if m.meta["certified"]:

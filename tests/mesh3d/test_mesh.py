@@ -15,18 +15,11 @@ from mesh3d.mesh import (
     unique_edges,
 )
 
+from ..conftest import grid_mesh
+
 
 def grid(n=4, m=3):
-    """A planar (n x m)-cell grid of the unit rectangle, counter-clockwise triangles."""
-    xs, ys = np.meshgrid(np.linspace(0, 1, n + 1), np.linspace(0, 1, m + 1))
-    V = np.column_stack([xs.ravel(), ys.ravel(), np.zeros(xs.size)])
-    F = []
-    for j in range(m):
-        for i in range(n):
-            a = j * (n + 1) + i
-            b, c, d = a + 1, a + n + 2, a + n + 1
-            F += [(a, b, c), (a, c, d)]
-    return V, np.array(F, np.int64)
+    return grid_mesh(n, m)
 
 
 def cap(subdivisions=2, z=0.3):

@@ -8,6 +8,8 @@ from mesh3d.errors import InvalidMeshError
 from mesh3d.mesh import check_disc
 from mesh3d.samples import disc_patch
 
+from ..conftest import grid_mesh
+
 
 @pytest.fixture(scope="module")
 def sphere():
@@ -16,15 +18,7 @@ def sphere():
 
 
 def grid(n=8):
-    """A flat (n x n)-cell grid of the unit square, counter-clockwise seen from +z."""
-    xs, ys = np.meshgrid(np.linspace(0, 1, n + 1), np.linspace(0, 1, n + 1))
-    V = np.column_stack([xs.ravel(), ys.ravel(), np.zeros(xs.size)])
-    F = []
-    for j in range(n):
-        for i in range(n):
-            a = j * (n + 1) + i
-            F += [(a, a + 1, a + n + 2), (a, a + n + 2, a + n + 1)]
-    return V, np.array(F, np.int64)
+    return grid_mesh(n)
 
 
 def geodesic(V, F, c):
