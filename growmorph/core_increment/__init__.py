@@ -9,13 +9,15 @@ growing methods); the steps are modules: :mod:`.decomposition`, :mod:`.growing`,
 :mod:`.geodesic`, :mod:`.auto`, :mod:`.merger`.
 """
 
-import numpy as np
+import numpy as np  # noqa: F401 (the examples use it)
 
 from ..errors import InvalidOptionError, check_choice
 from ..geometry import as_ring
 from ..geometry import resample as resample_ring
 from ..morphs import PathMorph
+from ..shapes import is_simple
 from .auto import choose
+from .compound import RingPlan, core_increment_rings, resample_length
 from .decomposition import GROW, VANISH, Decomposition, Part, decompose, decompose_rings
 from .growing import GROWING_METHODS, GrowthPaths, grow
 from .merger import SCHEDULES, TIMINGS, merge
@@ -29,29 +31,13 @@ __all__ = [
     "Decomposition",
     "GrowthPaths",
     "Part",
+    "RingPlan",
     "core_increment",
+    "core_increment_rings",
     "decompose",
     "grow",
     "merge",
 ]
-
-def _resample_length(resample, a, b):
-    if resample is None or resample is False:
-        return None
-    if isinstance(resample, str):
-        if resample != "auto":
-            raise InvalidOptionError(
-                f"resample: expected None, 'auto' or an edge length, got {resample!r}"
-            )
-        edges = [np.linalg.norm(np.diff(np.vstack([r, r[:1]]), axis=0), axis=1) for r in (a, b)]
-        return float(np.concatenate(edges).mean())
-    try:
-        return float(resample)
-    except (TypeError, ValueError) as err:
-        raise InvalidOptionError(
-            f"resample: expected None, 'auto' or an edge length, got {resample!r}"
-        ) from err
-
 
 def _method_name(method, projection_steps):
     if method == "projection" and projection_steps == 2:
@@ -76,6 +62,10 @@ def core_increment(source, target, method: str = "perimeter", *, core=None,
                    timing: str = "steps", interpolation: str = "linear",
                    schedule: str | None = None) -> PathMorph:
     """Core-increment morph of two overlapping simple polygons.
+
+    Shapes with holes or several pieces go to :func:`core_increment_rings`
+    (:mod:`.compound`): every pair of rings by this function, unpaired
+    rings collapsing into a point.
 
     Parameters
     ----------
@@ -116,10 +106,11 @@ def core_increment(source, target, method: str = "perimeter", *, core=None,
 
     Raises
     ------
-    InvalidShapeError, UnsupportedShapeError
-        A shape is not a simple polygon, or has holes.
+    InvalidShapeError
+        A shape is not a valid polygon.
     NoOverlapError
-        The shapes do not overlap.
+        Two simple polygons that do not overlap (shapes with holes or
+        several pieces never raise it: unpaired rings collapse).
     InvalidOptionError
         An unknown option value.
 
@@ -135,9 +126,17 @@ def core_increment(source, target, method: str = "perimeter", *, core=None,
     check_choice("timing", timing, TIMINGS)
     if schedule is not None:
         check_choice("schedule", schedule, SCHEDULES)
+    if not (is_simple(source) and is_simple(target)):
+        if core is not None or part_methods:
+            raise InvalidOptionError(
+                "core and part_methods apply to two simple polygons; shapes with holes or "
+                "several pieces pair their rings themselves (core_increment_rings)")
+        return core_increment_rings(source, target, method, projection_steps=projection_steps,
+                                    resample=resample, timing=timing,
+                                    interpolation=interpolation, schedule=schedule)
     a = as_ring(source, "source")
     b = as_ring(target, "target")
-    length = _resample_length(resample, a, b)
+    length = resample_length(resample, (a, b))
     ra, rb = (a, b) if length is None else (resample_ring(a, length), resample_ring(b, length))
     dec = decompose_rings(ra, rb, core)
     overrides = dict(part_methods or {})

@@ -32,13 +32,13 @@ from ..paths import VertexPaths
 from .decomposition import VANISH, Decomposition
 from .growing import GrowthPaths
 
-__all__ = ["SCHEDULES", "TIMINGS", "merge"]
+__all__ = ["SCHEDULES", "TIMINGS", "block_times", "merge"]
 
 TIMINGS = ("steps", "arc")
 SCHEDULES = ("simultaneous", "sequential")
 
 
-def _block(g: GrowthPaths, timing: str, vanish: bool, window):
+def block_times(g: GrowthPaths, timing: str, vanish: bool, window):
     """(times, points, counts) of one part's moving vertices in global time.
 
     A vanishing part plays its growing paths backwards: knot ``q`` of the
@@ -149,7 +149,7 @@ def merge(dec: Decomposition, growth: dict, timing: str = "steps",
                 fixed.pop()
             if len(g):
                 flush()
-                pieces.append(_block(g, timing, p.kind == VANISH, windows[p.kind]))
+                pieces.append(block_times(g, timing, p.kind == VANISH, windows[p.kind]))
             if p.contact == "point" or (p.contact == "cut" and not g.closed):
                 fixed.append(i)  # the loop closes at the same vertex
             if p.contact in ("chain", "cut"):

@@ -1,0 +1,195 @@
+"""Core-increment on shapes with holes and several pieces (growmorph.core_increment.compound)."""
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from shapely import affinity
+from shapely.geometry import MultiPolygon, Polygon
+
+import growmorph
+from growmorph.core_increment import core_increment_rings
+from growmorph.errors import InvalidOptionError
+from growmorph.geometry import signed_area
+
+from ..conftest import overlapping_polygons
+
+SQUARE_WITH_HOLE = Polygon([(0, 0), (4, 0), (4, 4), (0, 4)], [[(1, 1), (1, 3), (3, 3), (3, 1)]])
+O_SHAPE = Polygon([(0, 0), (4, 0), (4, 6), (0, 6)], [[(1, 1), (1, 5), (3, 5), (3, 1)]])
+BAR = Polygon([(1.5, -1), (2.5, -1), (2.5, 7), (1.5, 7)])
+TS = np.linspace(0, 1, 201)
+
+
+def box(x0, y0, x1, y1):
+    return Polygon([(x0, y0), (x1, y0), (x1, y1), (x0, y1)])
+
+
+def exact_ends(m, a, b):
+    return (m.geometry(0.0).symmetric_difference(a).area <= 1e-9 * a.area
+            and m.geometry(1.0).symmetric_difference(b).area <= 1e-9 * b.area)
+
+
+def invalid_times(m):
+    return [t for t in TS if not m.geometry(t).is_valid]
+
+
+@pytest.mark.parametrize("method", ["geodesic", "auto"])
+def test_a_shifted_square_with_a_hole_keeps_its_hole_and_stays_valid(method):
+    b = affinity.translate(SQUARE_WITH_HOLE, 1.0, 0.5)
+    m = growmorph.morph(SQUARE_WITH_HOLE, b, method=method)
+    plans = m.meta["ring_plan"]
+    assert [(p.kind, p.motion, p.source, p.target) for p in plans] == [
+        ("exterior", "core-increment", 0, 0), ("hole", "core-increment", 1, 1)]
+    # four phases: the hole shrinks, the outline withers, grows, the hole grows
+    assert plans[1].windows == {"vanish": (0.0, 0.25), "grow": (0.75, 1.0)}
+    assert plans[0].windows == {"vanish": (0.25, 0.5), "grow": (0.5, 0.75)}
+    assert exact_ends(m, SQUARE_WITH_HOLE, b)
+    assert invalid_times(m) == []
+    frames = m.frames(11)
+    (lo0, hi0), (lo1, hi1) = m.rings
+    for f in frames[[0, -1]]:  # exteriors counter-clockwise, holes clockwise
+        assert signed_area(f[lo0:hi0]) > 0 and signed_area(f[lo1:hi1]) < 0
+
+
+def test_while_one_ring_moves_the_others_rest():
+    b = affinity.translate(SQUARE_WITH_HOLE, 1.0, 0.5)
+    m = growmorph.morph(SQUARE_WITH_HOLE, b, method="geodesic")
+    (lo0, hi0), (lo1, hi1) = m.rings
+    early, late = m.at(np.linspace(0.0, 0.25, 9)), m.at(np.linspace(0.5, 0.75, 9))
+    assert (early[:, lo0:hi0] == early[0, lo0:hi0]).all()  # the outline waits for the hole
+    assert (late[:, lo1:hi1] == late[0, lo1:hi1]).all()  # the hole waits for the outline
+    assert not (early[:, lo1:hi1] == early[0, lo1:hi1]).all()
+    assert not (late[:, lo0:hi0] == late[0, lo0:hi0]).all()
+
+
+def test_a_hole_the_target_fills_closes_into_its_pole_by_a_homothety():
+    m = growmorph.morph(O_SHAPE, BAR)
+    plans = m.meta["ring_plan"]
+    hole = next(p for p in plans if p.kind == "hole")
+    assert (hole.source, hole.target, hole.motion) == (1, None, "homothety")
+    assert hole.windows == {"vanish": (0.0, 1 / 3)}
+    # on the medial segment of the rectangular hole, 1 from its outline
+    assert hole.point[0] == pytest.approx(2.0) and 2.0 - 1e-3 <= hole.point[1] <= 4.0 + 1e-3
+    lo, hi = m.rings[plans.index(hole)]
+    ring = m.at(np.linspace(0, 1 / 3, 7))[:, lo:hi]
+    areas = [-signed_area(r) for r in ring]
+    assert areas[0] == pytest.approx(8.0) and areas[-1] == 0.0
+    assert all(x > y for x, y in zip(areas, areas[1:]))
+    # scaled copies about the pole: every frame is the hole shrunk by one factor
+    s = np.sqrt(areas[3] / areas[0])
+    assert np.allclose(ring[3], hole.point + s * (ring[0] - hole.point))
+    assert exact_ends(m, O_SHAPE, BAR) and invalid_times(m) == []
+
+
+def test_a_hole_of_the_target_inside_source_material_is_born_and_opens():
+    m = growmorph.morph(BAR, O_SHAPE)
+    hole = next(p for p in m.meta["ring_plan"] if p.kind == "hole")
+    assert (hole.source, hole.target) == (None, 1) and hole.windows == {"grow": (2 / 3, 1.0)}
+    lo, hi = m.rings[m.meta["ring_plan"].index(hole)]
+    assert (m.at(0.5)[lo:hi] == hole.point).all()  # collapsed (absent) until its phase
+    assert exact_ends(m, BAR, O_SHAPE) and invalid_times(m) == []
+
+
+def test_reversing_the_morph_plays_it_backwards():
+    ab, ba = growmorph.morph(O_SHAPE, BAR), growmorph.morph(BAR, O_SHAPE)
+    for t in (0.1, 0.3, 0.5, 0.8):
+        assert ab.geometry(t).symmetric_difference(ba.geometry(1 - t)).area < 1e-9
+
+
+def test_a_hole_both_shapes_share_stays_where_it_is():
+    a = SQUARE_WITH_HOLE
+    b = Polygon([(-1, -1), (6, -1), (6, 5), (-1, 5)], [list(a.interiors[0].coords)])
+    m = growmorph.morph(a, b, method="geodesic")
+    i = [p.kind for p in m.meta["ring_plan"]].index("hole")
+    lo, hi = m.rings[i]
+    frames = m.frames(21)[:, lo:hi]
+    assert (frames == frames[0]).all()
+    assert exact_ends(m, a, b) and invalid_times(m) == []
+
+
+def test_a_piece_that_overlaps_nothing_shrinks_into_its_own_pole():
+    a = MultiPolygon([box(0, 0, 2, 2), box(5, 0, 6, 1)])
+    b = box(1, 1, 3, 3)
+    m = growmorph.morph(a, b, method="geodesic")
+    plans = m.meta["ring_plan"]
+    lone = next(p for p in plans if p.target is None)
+    assert lone.source == 1 and lone.motion == "homothety"
+    assert np.allclose(lone.point, (5.5, 0.5))
+    lo, hi = m.rings[plans.index(lone)]
+    assert np.allclose(m.at(1.0)[lo:hi], lone.point)
+    assert exact_ends(m, a, b) and invalid_times(m) == []
+    assert isinstance(m.geometry(0.0), MultiPolygon) and m.geometry(1.0).geom_type == "Polygon"
+
+
+def test_a_ring_that_is_not_star_shaped_collapses_along_its_geodesics():
+    u = Polygon([(0, 0), (3, 0), (3, 3), (2, 3), (2, 1), (1, 1), (1, 3), (0, 3)])
+    spiral = Polygon([(0, 0), (6, 0), (6, 6), (1, 6), (1, 2), (4, 2), (4, 4), (3, 4), (3, 3),
+                      (2, 3), (2, 5), (5, 5), (5, 1), (0, 1)])
+    assert spiral.is_valid
+    far = affinity.translate(spiral, 20, 0)
+    m = growmorph.morph(MultiPolygon([u, far]), u, method="geodesic")
+    lone = next(p for p in m.meta["ring_plan"] if p.target is None)
+    assert lone.motion == "geodesic"
+    assert exact_ends(m, MultiPolygon([u, far]), u) and invalid_times(m) == []
+
+
+def test_a_piece_inside_a_hole_is_nested_and_paired_inside_it():
+    target_symbol = box(0, 0, 10, 10).difference(box(2, 2, 8, 8)).union(box(4, 4, 6, 6))
+    b = affinity.translate(target_symbol, 0.7, 0.4)
+    m = growmorph.morph(target_symbol, b, method="geodesic")
+    plans = m.meta["ring_plan"]
+    assert sorted((p.kind, p.depth) for p in plans) == [("exterior", 0), ("exterior", 2),
+                                                         ("hole", 1)]
+    assert all(p.motion == "core-increment" for p in plans)
+    dot = next(p for p in plans if p.depth == 2)
+    outer = next(p for p in plans if p.depth == 0)
+    # the innermost ring vanishes first and grows last
+    assert dot.windows["vanish"][1] <= outer.windows["vanish"][0]
+    assert dot.windows["grow"][0] >= outer.windows["grow"][1]
+    assert exact_ends(m, target_symbol, b) and invalid_times(m) == []
+
+
+def test_core_and_part_methods_are_for_simple_shapes_only():
+    with pytest.raises(InvalidOptionError, match="simple polygons"):
+        growmorph.morph(O_SHAPE, BAR, core=0)
+    with pytest.raises(InvalidOptionError, match="schedule"):
+        core_increment_rings(O_SHAPE, BAR, schedule="simultaneous")
+
+
+def test_the_vertex_count_is_constant_and_the_ring_slices_cover_it():
+    m = growmorph.morph(O_SHAPE, BAR, resample="auto")
+    n = m.n_vertices
+    assert m.frames(7).shape == (7, n, 2)
+    assert m.rings[0][0] == 0 and m.rings[-1][1] == n
+    assert all(lo < hi for lo, hi in m.rings)
+
+
+@st.composite
+def holed_pairs(draw):
+    a, b = draw(overlapping_polygons(min_overlap=0.05))
+    pa, pb = Polygon(a), Polygon(b)
+    out = []
+    for p in (pa, pb):
+        s = draw(st.floats(0.15, 0.5))
+        hole = affinity.scale(p, s, s, origin=p.centroid)
+        out.append(p.difference(hole) if draw(st.booleans()) else p)
+    return out
+
+
+@settings(max_examples=25, deadline=None)
+@given(holed_pairs())
+def test_random_shapes_with_holes_morph_with_exact_ends(pair):
+    a, b = pair
+    m = growmorph.morph(a, b, method="geodesic")
+    assert exact_ends(m, a, b)
+    assert m.frames(5).shape[1] == m.n_vertices
+    for lo, hi in m.rings:  # no ring changes orientation at the ends
+        r0, r1 = m.at(0.0)[lo:hi], m.at(1.0)[lo:hi]
+        s0, s1 = signed_area(r0), signed_area(r1)
+        assert s0 * s1 >= 0
+
+
+def test_shapely_reads_every_frame_as_a_polygon_or_multipolygon():
+    m = growmorph.morph(O_SHAPE, BAR)
+    assert {shapely.get_type_id(m.geometry(t)) for t in TS[::20]} <= {3, 6}
