@@ -31,9 +31,12 @@ never meet, by nesting and by time:
    (the inside point farthest from the outline, shapely's ``polylabel``) of
    the ring's *kernel*, the points from which the whole ring is visible;
    the ring then shrinks by a homothety about it, each frame a scaled copy
-   inside the ring. A ring with an empty kernel (not star-shaped) instead
-   shrinks along its own geodesics (:mod:`.geodesic`) into its convex
-   corner nearest the pole. A ring's unpaired descendants collapse with it, before it.
+   inside the ring. A ring with an empty kernel (not star-shaped) first
+   withers by geodesic growth into a small octagon about its pole (the
+   containment case: the octagon is the core; or, when that does not
+   certify, by ``auto`` into a small triangle on one of its longest edges),
+   and the seed then shrinks by a homothety (the last :data:`SEED_SHARE`
+   of its time). A ring's unpaired descendants collapse with it, before it.
 5. **Time.** Vanishing runs from the deepest level outwards, then growing
    from the top level inwards: phases ``V_D, ..., V_0, G_0, ..., G_D`` of
    equal length (phases in which nothing moves are dropped). At any time
@@ -92,14 +95,14 @@ class RingPlan:
     source, target : int or None
         Input ring indices (per polygon its exterior, then its holes;
         ``None``: the ring is absent there, collapsed to ``point``).
-    motion : {'core-increment', 'homothety', 'geodesic'}
+    motion : {'core-increment', 'homothety', 'seed'}
     point : (2,) float or None
         Where an unpaired ring is collapsed.
     windows : dict
         ``'vanish'``/``'grow'`` -> (t0, t1): when the ring moves.
     morph : PathMorph or None
-        The single-ring core-increment morph of a pair (its decomposition,
-        part methods, certificate), in its own time.
+        The single-ring core-increment morph of a pair, or of a ring into
+        its seed (its decomposition, part methods, certificate), in its own time.
     """
 
     kind: str
@@ -204,29 +207,80 @@ def _pole(ring, scale):
     return np.array([p.x, p.y])
 
 
-def _collapse(ring, scale):
-    """Growing paths of a ring from one point: (paths in ring order, point, motion)."""
+#: Share of an unpaired ring's time spent shrinking its seed into the point.
+SEED_SHARE = 0.2
+#: Seed radius, as a share of the distance from the pole to the outline.
+SEED_SIZE = 0.5
+#: Where in its own time the withering into the seed is stopped.
+SEED_STOP = 1.0 - 1e-3
+
+
+def _truncated(vp: VertexPaths, stop: float):
+    """(times, points, counts) of the paths up to ``stop``, the last knot at ``stop``."""
+    n, k = vp.times.shape
+    here = vp.evaluate([stop])[0]
+    keep = (vp.times < stop) & (np.arange(k)[None, :] < vp.counts[:, None])
+    counts = keep.sum(axis=1) + 1
+    times = np.full((n, k + 1), stop)
+    points = np.repeat(here[:, None], k + 1, axis=1)
+    times[:, :k][keep], points[:, :k][keep] = vp.times[keep], vp.points[keep]
+    return times, points, counts
+
+
+def _collapse(ring, scale, options):
+    """Growing paths of a ring from one point: (block in ring order, point, motion, morph)."""
     point = _kernel_pole(ring, scale)
     if point is not None:
         pts = np.stack([np.repeat(point[None], len(ring), 0), ring], axis=1)
         g = GrowthPaths(pts, np.full(len(ring), 2, np.int64))
-        return block_times(g, "steps", False, (0.0, 1.0)), point, "homothety"
-    from .geodesic import geodesic
+        return block_times(g, "steps", False, (0.0, 1.0)), point, "homothety", None
+    from . import core_increment
 
-    # a convex corner: around a reflex one the front would wrap round its source
-    prv, nxt = np.roll(ring, 1, axis=0), np.roll(ring, -1, axis=0)
-    turn = (ring - prv)[:, 0] * (nxt - ring)[:, 1] - (ring - prv)[:, 1] * (nxt - ring)[:, 0]
-    d2 = ((ring - _pole(ring, scale)) ** 2).sum(axis=1)
-    k = int(np.argmin(np.where(turn > 0, d2, np.inf)))
-    loop = np.roll(ring, -k, axis=0)
-    g = geodesic(np.vstack([loop, loop[:1]]), np.array([loop[0], loop[0]]))
-    t, p, c = block_times(g, "steps", False, (0.0, 1.0))
-    # the ring: the contact vertex at rest, then the moving vertices in order
-    t0 = np.zeros((1, t.shape[1]))
-    t0[0, 1:] = 1.0
-    p0 = np.repeat(loop[:1][:, None, :], t.shape[1], axis=1)
-    return ((np.vstack([t0, t]), np.concatenate([p0, p]), np.concatenate([[2], c])),
-            loop[0], "geodesic")
+    # Not star-shaped: wither into a small octagon about the pole (one shape
+    # inside the other: core-increment's containment case), then shrink that.
+    # The user's method is not used here: the seed is ours, not a part.
+    poly = Polygon(ring)
+    point = _pole(ring, scale)
+    inradius = poly.exterior.distance(shapely.Point(point))
+    angles = np.arange(8) * (np.pi / 4)
+    octagon = np.column_stack([np.cos(angles), np.sin(angles)])
+    # Geodesic growth inflates from the whole octagon (no cut); if it does
+    # not certify, a triangle on the longest edge that fits is the seed: a
+    # part on a chain, no containment, and auto takes it from there.
+    m = core_increment(ring, point + SEED_SIZE * inradius * octagon,
+                       **{**options, "method": "geodesic"})
+    if not m.meta["certified"]:
+        triangle = _edge_triangle(ring, poly)
+        if triangle is not None:
+            m = core_increment(ring, triangle, **{**options, "method": "auto"})
+            point = triangle.mean(axis=0)
+    # Stop just short of the seed: geodesic riders settle onto their
+    # neighbours in a last instant, which a homothety would stretch out.
+    t, p, c = _truncated(m.paths, SEED_STOP)
+    n, k = t.shape
+    times = np.ones((n, k + 1))
+    points = np.repeat(point[None, None], n, 0).repeat(k + 1, 1)
+    times[:, :k] = t * ((1.0 - SEED_SHARE) / SEED_STOP)
+    points[:, :k] = p
+    past = np.arange(k + 1)[None, :] >= c[:, None]
+    times[past], points[past] = 1.0, point
+    vanishing = (times, points, c + 1)
+    return _reversed_block(vanishing), point, "seed", m
+
+
+def _edge_triangle(ring, poly):
+    """A small triangle inside ``poly`` on one of its longest edges, or None."""
+    nxt = np.roll(ring, -1, axis=0)
+    d = nxt - ring
+    lengths = np.hypot(d[:, 0], d[:, 1])
+    for i in np.argsort(-lengths, kind="stable")[:8]:
+        u, v = ring[i], nxt[i]
+        inward = np.array([-d[i, 1], d[i, 0]]) / lengths[i]  # left of a counter-clockwise edge
+        for h in (0.5, 0.25, 0.1):
+            tri = np.array([u, v, 0.5 * (u + v) + h * lengths[i] * inward])
+            if poly.covers(Polygon(tri)):
+                return tri
+    return None
 
 
 def _reversed_block(block):
@@ -270,14 +324,14 @@ class _Builder:
 
     def unpaired(self, node: _Node, vanish: bool):
         """Collapse a ring and everything inside it (source) or grow them (target)."""
-        block, point, motion = _collapse(node.ring, self.scale)
+        block, point, motion, m = _collapse(node.ring, self.scale, self.options)
         if vanish:
             block = _reversed_block(block)
         self.rings.append((block, node.hole, {"vanish" if vanish else "grow"},
                            dict(kind="hole" if node.hole else "exterior", depth=node.depth,
                                 source=node.index if vanish else None,
                                 target=None if vanish else node.index, motion=motion,
-                                point=tuple(point.tolist()), morph=None)))
+                                point=tuple(point.tolist()), morph=m)))
         for c in node.children:
             self.unpaired(c, vanish)
 

@@ -122,7 +122,7 @@ def test_a_piece_that_overlaps_nothing_shrinks_into_its_own_pole():
     assert isinstance(m.geometry(0.0), MultiPolygon) and m.geometry(1.0).geom_type == "Polygon"
 
 
-def test_a_ring_that_is_not_star_shaped_collapses_along_its_geodesics():
+def test_a_ring_that_is_not_star_shaped_withers_into_a_seed_that_shrinks():
     u = Polygon([(0, 0), (3, 0), (3, 3), (2, 3), (2, 1), (1, 1), (1, 3), (0, 3)])
     spiral = Polygon([(0, 0), (6, 0), (6, 6), (1, 6), (1, 2), (4, 2), (4, 4), (3, 4), (3, 3),
                       (2, 3), (2, 5), (5, 5), (5, 1), (0, 1)])
@@ -130,7 +130,13 @@ def test_a_ring_that_is_not_star_shaped_collapses_along_its_geodesics():
     far = affinity.translate(spiral, 20, 0)
     m = growmorph.morph(MultiPolygon([u, far]), u, method="geodesic")
     lone = next(p for p in m.meta["ring_plan"] if p.target is None)
-    assert lone.motion == "geodesic"
+    assert lone.motion == "seed" and lone.morph.meta["decomposition"].parts[0].contact == "cut"
+    lo, hi = m.rings[m.meta["ring_plan"].index(lone)]
+    seed = m.at(0.8)[lo:hi]  # nearly the octagon about the pole, then a homothety into it
+    octagon = 2 * np.sqrt(2) * np.max(np.sum((seed - lone.point) ** 2, axis=1))
+    assert Polygon(seed).area == pytest.approx(octagon, rel=0.02)
+    assert np.allclose(m.at(0.9)[lo:hi], lone.point + 0.5 * (seed - lone.point))
+    assert np.allclose(m.at(1.0)[lo:hi], lone.point)
     assert exact_ends(m, MultiPolygon([u, far]), u) and invalid_times(m) == []
 
 
@@ -193,3 +199,16 @@ def test_random_shapes_with_holes_morph_with_exact_ends(pair):
 def test_shapely_reads_every_frame_as_a_polygon_or_multipolygon():
     m = growmorph.morph(O_SHAPE, BAR)
     assert {shapely.get_type_id(m.geometry(t)) for t in TS[::20]} <= {3, 6}
+
+
+def test_the_fallback_seed_is_a_triangle_on_a_longest_edge_inside_the_ring():
+    from growmorph.core_increment.compound import _edge_triangle
+
+    ring = np.array([[0, 0], [10, 0], [10, 1], [1, 1], [1, 10], [0, 10]], float)
+    tri = _edge_triangle(ring, Polygon(ring))
+    assert {tuple(p) for p in tri[:2]} in ({(0, 0), (10, 0)}, {(1, 10), (0, 10)},
+                                           {(10, 1), (1, 1)}, {(1, 1), (1, 10)},
+                                           {(0, 10), (0, 0)})
+    assert Polygon(ring).covers(Polygon(tri)) and Polygon(tri).area > 0
+    # the longest edges first: the bottom (or the left side, as long)
+    assert np.hypot(*(tri[1] - tri[0])) == pytest.approx(10.0)
