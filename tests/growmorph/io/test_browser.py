@@ -67,12 +67,13 @@ def test_browser_plays_the_animation_like_our_raster(tmp_path):
         assert iou > 0.97, (k, iou)
 
 
-def test_browser_shows_the_holes_of_an_animation(tmp_path):
+@pytest.mark.parametrize("method", ["linear", "auto"])
+def test_browser_shows_the_holes_of_an_animation(tmp_path, method):
     from growmorph.io.svg_out import fit_morph
 
     from ..baselines.holes import glyph
 
-    m = growmorph.morph(glyph("o", size=10), glyph("B", size=10, x=0.5), method="linear")
+    m = growmorph.morph(glyph("o", size=10), glyph("B", size=10, x=0.5), method=method)
     assert len(m.rings) == 3
     frames = 11
     svg_text = animated_svg(m, frames=frames, duration=2.0, size=SIZE, stroke=None,
