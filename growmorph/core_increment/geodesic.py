@@ -95,6 +95,23 @@ class _Region:
         self.elo = np.minimum(self.ea, self.eb)
         self.ehi = np.maximum(self.ea, self.eb)
         self.wedge_out, self.wedge_in = d_out, d_in
+        self._keys = self._order = None
+
+    def locate(self, query) -> np.ndarray:
+        """Index of the region vertex each query point is, exactly; -1 where none.
+
+        The chains are cut from the region's own rings and densified with the
+        old vertices kept bit for bit, so exact matching finds them; points
+        between vertices are no vertex.
+        """
+        if self._keys is None:
+            keys = self.v[:, 0] + 1j * self.v[:, 1]
+            self._order = np.argsort(keys)
+            self._keys = keys[self._order]
+        q = np.asarray(query, np.float64)
+        q = q[:, 0] + 1j * q[:, 1]
+        pos = np.minimum(np.searchsorted(self._keys, q), len(self._keys) - 1)
+        return np.where(self._keys[pos] == q, self._order[pos], -1)
 
     def reflex(self) -> np.ndarray:
         """Indices of vertices where the interior angle exceeds 180 degrees."""
@@ -432,7 +449,7 @@ def geodesic(c1, c0, closed: bool = False, spacing: float | None = None,
     region = _Region(rings, scale)
 
     # wedges at C0's vertices, in the region's orientation
-    c0_idx = _locate(region.v, c0)
+    c0_idx = region.locate(c0)
     c0_agrees = bool(region.next[c0_idx[0]] == c0_idx[1])
     source = _Source(c0, region, (region.wedge_out[c0_idx], region.wedge_in[c0_idx]), c0_agrees)
     on_c0 = np.zeros(len(region.v), bool)
@@ -492,18 +509,11 @@ def _area(ring) -> float:
     return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
 
 
-def _locate(points, query):
-    """Index in ``points`` of the nearest point to each query (a k-d tree)."""
-    from scipy.spatial import cKDTree
-
-    return cKDTree(points).query(query)[1]
-
-
 def _chain_wedges(region: _Region, dense, closed, agrees):
     """(out, in) interior wedges at the moving points of the densified chain."""
     pts = dense[:-1] if closed else dense[1:-1]
-    idx = _locate(region.v, pts)
-    at_vertex = np.hypot(*(region.v[idx] - pts).T) <= region.eps_len
+    idx = region.locate(pts)
+    at_vertex = idx >= 0
     prev = dense[:-2] if not closed else np.vstack([dense[-2:-1], dense[:-2]])
     nxt = dense[2:] if not closed else dense[1:]
     # on an edge: the half-plane to the left of the chain's direction in the region
@@ -521,12 +531,10 @@ def _chain_wedges(region: _Region, dense, closed, agrees):
 
 def _chain_agrees(region: _Region, dense) -> bool:
     """Whether the chain runs in the region's boundary direction (interior on its left)."""
-    a = _locate(region.v, dense[:1])[0]
-    for k in range(1, len(dense)):
-        b = _locate(region.v, dense[k:k + 1])[0]
-        if np.hypot(*(region.v[b] - dense[k])) <= region.eps_len and b != a:
-            return bool(region.next[a] == b)
-    return True
+    idx = region.locate(dense)
+    on = idx >= 0
+    later = np.flatnonzero(on[1:] & (idx[1:] != idx[0])) + 1
+    return True if not len(later) else bool(region.next[idx[0]] == idx[later[0]])
 
 
 def _arc(path):
@@ -663,7 +671,7 @@ def _ride_along(paths, radii, i, start, joined):
 
 
 def _share_knots(paths, radii, scale):
-    """Give segments that are one motion the same knots.
+    """Give segments that are one motion the same knots; flat ``(points, radii, owner, n)``.
 
     Vertices whose paths run along one line in one direction with the same
     radius at each point (points of a C1 edge that runs straight away from
@@ -675,11 +683,12 @@ def _share_knots(paths, radii, scale):
     same points at the same radii.
     """
     if not paths:
-        return paths, radii
+        return np.zeros((0, 2)), np.zeros(0), np.zeros(0, np.int64), 0
     lens = np.array([len(p) for p in paths])
     pts = np.concatenate(paths)
     rad = np.concatenate(radii)
     owner = np.repeat(np.arange(len(paths)), lens)
+    flat = pts, rad, owner, len(paths)
     j = np.flatnonzero(owner[:-1] == owner[1:])  # segment j joins knots j and j + 1
     d = pts[j + 1] - pts[j]
     length = np.hypot(d[:, 0], d[:, 1])
@@ -687,18 +696,23 @@ def _share_knots(paths, radii, scale):
     real = length > q
     j, d, length = j[real], d[real], length[real]
     if len(j) < 2:
-        return paths, radii
+        return flat
     u = d / length[:, None]
     # one motion: the same line, direction and radius along it
     offset = u[:, 0] * pts[j, 1] - u[:, 1] * pts[j, 0]
     origin = rad[j] - (u * pts[j]).sum(axis=1)
     keys = np.column_stack([np.round(np.arctan2(u[:, 1], u[:, 0]) * 1e9),
                             np.round(offset / q), np.round(origin / q)]).astype(np.int64)
-    _, group, size = np.unique(keys, axis=0, return_inverse=True, return_counts=True)
-    group = group.ravel()
+    # groups of equal keys (a lexsort: np.unique over rows is much slower)
+    o = np.lexsort(keys.T[::-1])
+    ks = keys[o]
+    gid = np.cumsum(np.concatenate([[True], (ks[1:] != ks[:-1]).any(axis=1)])) - 1
+    group = np.empty(len(keys), np.int64)
+    group[o] = gid
+    size = np.bincount(gid)
     shared = size[group] > 1
     if not shared.any():
-        return paths, radii
+        return flat
     # the knots of each motion (starts and ends of its segments), by radius
     order = np.argsort(group[shared], kind="stable")
     js, gs = j[shared][order], group[shared][order]
@@ -716,7 +730,7 @@ def _share_knots(paths, radii, scale):
     hi = np.searchsorted(key, gs * big + rad[js + 1], side="left")
     counts = np.maximum(hi - lo, 0)
     if not counts.any():
-        return paths, radii
+        return flat
     total = int(counts.sum())
     take = np.repeat(lo, counts) + np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts)
     after = np.repeat(js, counts)  # the inserted knot follows knot ``after``
@@ -728,20 +742,15 @@ def _share_knots(paths, radii, scale):
     all_p = np.concatenate([pts, kp[take]])[o]
     all_r = all_r[o]
     all_owner = np.concatenate([owner, owner[after]])[o]
-    cuts = np.flatnonzero(np.diff(all_owner)) + 1
-    return list(np.split(all_p, cuts)), list(np.split(all_r, cuts))
+    return all_p, all_r, all_owner, len(paths)
 
 
-def _pad(paths, radii, closed) -> GrowthPaths:
-    """Padded GrowthPaths; zero-length steps dropped so knot radii increase."""
-    n = len(paths)
+def _pad(pts, rad, owner, n, closed) -> GrowthPaths:
+    """Padded GrowthPaths of ``n`` paths given flat (knots of path ``owner``, in order);
+    zero-length steps dropped so knot radii increase."""
     if n == 0:
         return GrowthPaths(np.zeros((0, 2, 2)), np.zeros(0, np.int64),
                            radii=np.zeros((0, 2)), closed=closed)
-    lens = np.array([len(p) for p in paths])
-    pts = np.concatenate(paths)
-    rad = np.concatenate(radii)
-    owner = np.repeat(np.arange(n), lens)
     start = np.concatenate([[True], owner[1:] != owner[:-1]])
     keep = start | np.concatenate([[False], np.diff(rad) > 0])
     pts, rad, owner = pts[keep], rad[keep], owner[keep]
