@@ -39,6 +39,7 @@ from .canvas import Canvas
 from .compare import CompareView
 from .model import OPTION_CHOICES, PART_METHODS, EditorModel
 from .recompute import Recomputer
+from .triangle_picker import install_picker
 
 SLIDER_STEPS = 1000
 AUTOSAVE_MS = 30_000
@@ -218,6 +219,7 @@ class MainWindow(QMainWindow):
         v = self.menuBar().addMenu("&View")
         self.compare_action = action(v, "Compare side by side", self.toggle_compare)
         self.compare_action.setCheckable(True)
+        self.picker_action = install_picker(self, v)
 
     # -- model -> widgets ----------------------------------------------------------------
     def _on_model(self, what):
