@@ -212,14 +212,16 @@ def crossing_pairs(ring, scale, period=None):
     return np.column_stack([a[proper], b[proper]])
 
 
-def box_pairs(alo, ahi, blo, bhi):
+def box_pairs(alo, ahi, blo, bhi, b_order=None):
     """Index pairs ``(i, j)`` of the boxes ``a[i]`` and ``b[j]`` that meet.
 
     Boxes are ``(n, 2)`` lower and upper corners; closed boxes, so touching
     counts. A sweep in x in two halves: the pairs whose b box starts inside
     the a box's x range, and those whose a box starts inside the b box's
     (strictly after it), which together are the pairs overlapping in x, each
-    once; then the y ranges are compared.
+    once; then the y ranges are compared. ``b_order`` is
+    ``argsort(blo[:, 0], kind="stable")`` when the caller keeps the b boxes
+    for many queries.
 
     Examples
     --------
@@ -227,9 +229,10 @@ def box_pairs(alo, ahi, blo, bhi):
     >>> [x.tolist() for x in box_pairs(lo, hi, np.array([[0.5, 0.5]]), np.array([[2.0, 2.0]]))]
     [[0], [0]]
     """
-    def starts_within(plo, phi, qlo):
+    def starts_within(plo, phi, qlo, order=None):
         # pairs (p, q): q's left side in [p's left, p's right]
-        order = np.argsort(qlo[:, 0], kind="stable")
+        if order is None:
+            order = np.argsort(qlo[:, 0], kind="stable")
         qx = qlo[order, 0]
         first = np.searchsorted(qx, plo[:, 0], side="left")
         last = np.searchsorted(qx, phi[:, 0], side="right")
@@ -242,7 +245,7 @@ def box_pairs(alo, ahi, blo, bhi):
 
     if not len(alo) or not len(blo):
         return np.empty(0, np.int64), np.empty(0, np.int64)
-    i1, j1 = starts_within(alo, ahi, blo)
+    i1, j1 = starts_within(alo, ahi, blo, b_order)
     j2, i2 = starts_within(blo, bhi, alo)
     strict = alo[i2, 0] > blo[j2, 0]  # ties are in the first half already
     i = np.concatenate([i1, i2[strict]])

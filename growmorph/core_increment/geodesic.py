@@ -96,6 +96,7 @@ class _Region:
         self.ehi = np.maximum(self.ea, self.eb)
         self.wedge_out, self.wedge_in = d_out, d_in
         self._keys = self._order = None
+        self.edge_order = np.argsort(self.elo[:, 0], kind="stable")  # for every box sweep
 
     def locate(self, query) -> np.ndarray:
         """Index of the region vertex each query point is, exactly; -1 where none.
@@ -149,7 +150,8 @@ class _Region:
         # only the edges whose boxes meet the segment's can be in its way
         pi, qi = p[idx], q[idx]
         lo, hi = np.minimum(pi, qi), np.maximum(pi, qi)
-        si, ei = box_pairs(lo - self.eps_len, hi + self.eps_len, self.elo, self.ehi)
+        si, ei = box_pairs(lo - self.eps_len, hi + self.eps_len, self.elo, self.ehi,
+                           self.edge_order)
         P, Q = pi[si], qi[si]
         D = Q - P
         a, b = self.ea[ei], self.eb[ei]
@@ -580,35 +582,47 @@ def _insert_c0_vertices(field: _Field, source: _Source, js, ext_pts, ext_sigma, 
     s_found = np.zeros(len(js))
     lo, hi = np.zeros(len(js)), np.ones(len(js))
     searching = reflex[js].copy()
-    for _ in range(_BISECTIONS):
+    # A four-way search: three probes per corner and round cut the interval
+    # to a quarter, in one query for all corners (a query's cost is mostly
+    # its fixed part).
+    probes = np.array([0.25, 0.5, 0.75])
+    for _ in range((_BISECTIONS + 1) // 2):
         act = np.flatnonzero(searching & ~found)
         if not len(act):
             break
-        mid = 0.5 * (lo[act] + hi[act])
-        x = a[act] + mid[:, None] * d[act]
-        _, _, _, sig = field.query(x, (wedge[0][act], wedge[1][act]))
+        mid = lo[act, None] + (hi[act] - lo[act])[:, None] * probes[None, :]  # (A, 3)
+        x = (a[act, None] + mid[..., None] * d[act, None]).reshape(-1, 2)
+        rep = np.repeat(act, 3)
+        _, _, _, sig = field.query(x, (wedge[0][rep], wedge[1][rep]))
+        sig = sig.reshape(-1, 3)
         if closed:
-            sig = np.where(sig < ext_sigma[gap[act]] - 0.5 * source.sigma[-1],
+            sig = np.where(sig < ext_sigma[gap[act]][:, None] - 0.5 * source.sigma[-1],
                            sig + source.sigma[-1], sig)
-        hit = np.abs(sig - want[act]) <= eps
-        s_found[act[hit]] = mid[hit]
-        found[act[hit]] = True
-        below = sig < want[act]
-        lo[act] = np.where(below, mid, lo[act])
-        hi[act] = np.where(below, hi[act], mid)
+        hit = np.abs(sig - want[act, None]) <= eps
+        any_hit = hit.any(axis=1)
+        s_found[act[any_hit]] = mid[any_hit, np.argmax(hit[any_hit], axis=1)]
+        found[act[any_hit]] = True
+        # the feet pass the corner between the last probe below it and the next
+        below = sig < want[act, None]
+        n_below = below.sum(axis=1)
+        new_lo = np.where(n_below > 0, mid[np.arange(len(act)), np.maximum(n_below - 1, 0)],
+                          lo[act])
+        new_hi = np.where(n_below < 3, mid[np.arange(len(act)), np.minimum(n_below, 2)],
+                          hi[act])
+        lo[act], hi[act] = new_lo, new_hi
     span = ext_sigma[gap + 1] - ext_sigma[gap]
     with np.errstate(divide="ignore", invalid="ignore"):
         frac = np.where(span > 0, (want - ext_sigma[gap]) / span, 0.5)
     frac = np.clip(frac, 1e-9, 1 - 1e-9)
     exact, riders = [], []
-    for k in range(len(js)):
-        if found[k]:
-            x = a[k] + s_found[k] * d[k]
-            _, via, _, _ = field.query(x[None], (wedge[0][k:k + 1], wedge[1][k:k + 1]))
-            path = field.path(x, via[0], source.pts[js[k]])
-            exact.append((int(gap[k]), float(frac[k]), float(want[k]), path, _arc(path)))
-        else:
-            riders.append((int(gap[k]), float(frac[k]), float(want[k]), int(js[k])))
+    hits = np.flatnonzero(found)
+    xs = a[hits] + s_found[hits, None] * d[hits]
+    vias = field.query(xs, (wedge[0][hits], wedge[1][hits]))[1] if len(hits) else []
+    for k, x, via in zip(hits, xs, vias):
+        path = field.path(x, via, source.pts[js[k]])
+        exact.append((int(gap[k]), float(frac[k]), float(want[k]), path, _arc(path)))
+    for k in np.flatnonzero(~found):
+        riders.append((int(gap[k]), float(frac[k]), float(want[k]), int(js[k])))
     return exact, riders
 
 
