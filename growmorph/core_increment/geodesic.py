@@ -341,16 +341,21 @@ class _Field:
         bends = self.pts[self.chain(int(via))] if via >= 0 else np.zeros((0, 2))
         return np.vstack([foot[None], bends, x[None]])
 
-    def path_radii(self, x, via, foot):
-        """The shortest path of a point bent at node ``via``, and its knots' radii.
+    def paths_radii(self, x, via: int, foot):
+        """The shortest paths of points ``x`` (n, 2) bent last at node ``via``, and their
+        knots' radii: ``(n, m, 2)`` and ``(n, m)``.
 
         The radii of the bends are Dijkstra's distances of the nodes, so paths
         through one node share their radii exactly.
         """
-        nodes = self.chain(int(via))
-        pts = np.vstack([foot[None], self.pts[nodes], x[None]])
-        last = self.dist[nodes[-1]] + float(np.hypot(*(x - self.pts[nodes[-1]])))
-        return pts, np.concatenate([[0.0], self.dist[nodes], [last]])
+        nodes = self.chain(via)
+        n, m = len(x), len(nodes) + 2
+        pts = np.empty((n, m, 2))
+        pts[:, 0], pts[:, 1:-1], pts[:, -1] = foot, self.pts[nodes], x
+        rad = np.empty((n, m))
+        rad[:, 0], rad[:, 1:-1] = 0.0, self.dist[nodes]
+        rad[:, -1] = self.dist[nodes[-1]] + np.hypot(*(x - self.pts[nodes[-1]]).T)
+        return pts, rad
 
 
 def _shortest(d0, w):
@@ -480,8 +485,11 @@ def geodesic(c1, c0, closed: bool = False, spacing: float | None = None,
     lengths = np.hypot(*(moving - foot).T)
     paths = list(straight)
     radii = list(np.column_stack([np.zeros(len(moving)), lengths]))
-    for i in np.flatnonzero(via >= 0):
-        paths[i], radii[i] = field.path_radii(moving[i], via[i], foot[i])
+    bent = np.flatnonzero(via >= 0)
+    for node in np.unique(via[bent]):  # points bent at one node share its bends
+        rows = bent[via[bent] == node]
+        for i, p, r in zip(rows, *field.paths_radii(moving[rows], int(node), foot[rows])):
+            paths[i], radii[i] = p, r
 
     # the C0 vertices no path starts at get one of their own
     total = source.sigma[-1]
