@@ -145,32 +145,36 @@ class VertexPaths:
         if len(ts) > 1 and (np.diff(ts) < 0).any():
             order = np.argsort(ts, kind="stable")
             ts = ts[order]
-        i0 = self.segment_index(ts) + (np.arange(m) * k)[None, :]  # (T, M) into flat knots
-        start, length, p0, vel = self._segments()
+        i0 = self.segment_index(ts)
+        i0 += (np.arange(m) * k)[None, :]  # (T, M) into flat knots
+        start, length, p0, p1, step = self._segments()
         # np.take gathers rows much faster than fancy indexing does
         t0 = np.take(start, i0)
         h = np.take(length, i0)
         dt = ts[:, None] - t0
         np.maximum(dt, 0.0, out=dt)  # rests before its first knot
         np.minimum(dt, h, out=dt)  # and after its last
-        if interpolation == "linear" and dt.size < 4096:
-            # Small: fewest numpy calls. Large: per coordinate on contiguous
-            # (T, M) arrays, since broadcasting over a trailing axis of 2 is
-            # several times slower there.
-            out = np.take(p0.T, i0, axis=0)
-            out += dt[:, :, None] * np.take(vel.T, i0, axis=0)
-        elif interpolation == "linear":
-            out = np.empty((len(ts), m, self.dim))
-            for c in range(self.dim):
-                oc = np.take(p0[c], i0)
-                oc += dt * np.take(vel[c], i0)
-                out[:, :, c] = oc
         if interpolation == "linear":
-            # at or past a segment's end: its end knot exactly (p0 + h * vel
-            # is off by rounding), so vertices resting at one point coincide
-            end = dt >= h
-            if end.any():
-                out[end] = self.points.reshape(m * k, -1)[i0[end] + 1]
+            # p0 + u (p1 - p0): exact at u = 0 and for a vertex at rest; at
+            # u = 1 the end knot itself (the sum is off by rounding), so
+            # vertices resting at one point coincide to the last bit
+            u = dt
+            np.divide(dt, h, out=u, where=h > 0)
+            end = u >= 1.0
+            if u.size < 4096:  # small: fewest numpy calls
+                out = np.take(p0.T, i0, axis=0)
+                out += np.take(step.T, i0, axis=0) * u[:, :, None]
+                np.copyto(out, np.take(p1.T, i0, axis=0), where=end[:, :, None])
+            else:
+                # large: per coordinate on contiguous (T, M) arrays, since
+                # broadcasting over a trailing axis of 2 is several times slower
+                out = np.empty((len(ts), m, self.dim))
+                for c in range(self.dim):
+                    oc = np.take(step[c], i0)
+                    oc *= u
+                    oc += np.take(p0[c], i0)
+                    np.copyto(oc, np.take(p1[c], i0), where=end)
+                    out[:, :, c] = oc
         else:
             with np.errstate(divide="ignore", invalid="ignore"):
                 u = np.where(h > 0, dt / h, 1.0)
@@ -193,20 +197,21 @@ class VertexPaths:
         return out
 
     def _segments(self):
-        """Per knot (flat): segment start time, duration, start point, velocity (cached)."""
+        """Per knot (flat): segment start time, duration, start and end point, and step
+        (cached).
+
+        Points are coordinates first, ``(D, M*K)``, each a contiguous array;
+        the padding's segments have zero duration and end where they start.
+        """
         if self._seg is None:
             m, k = self.times.shape
             d = self.dim
             h = np.zeros((m, k))
             h[:, :-1] = np.diff(self.times, axis=1)
-            step = np.zeros((m, k, d))
-            step[:, :-1] = np.diff(self.points, axis=1)
-            with np.errstate(divide="ignore", invalid="ignore"):
-                vel = np.where(h[:, :, None] > 0, step / h[:, :, None], 0.0)
-            # Coordinates first: (D, M*K), each a contiguous array.
-            self._seg = (self.times.ravel(), h.ravel(),
-                         np.ascontiguousarray(self.points.reshape(m * k, d).T),
-                         np.ascontiguousarray(vel.reshape(m * k, d).T))
+            nxt = np.concatenate([self.points[:, 1:], self.points[:, -1:]], axis=1)
+            p0 = np.ascontiguousarray(self.points.reshape(m * k, d).T)
+            p1 = np.ascontiguousarray(nxt.reshape(m * k, d).T)
+            self._seg = (self.times.ravel(), h.ravel(), p0, p1, p1 - p0)
         return self._seg
 
     def _pchip_slopes(self) -> np.ndarray:
