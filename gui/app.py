@@ -37,7 +37,7 @@ from growmorph.io.atomic import check_target, write_bytes
 
 from .canvas import Canvas
 from .compare import CompareView
-from .model import OPTION_CHOICES, PART_METHODS, EditorModel
+from .model import OPTION_CHOICES, PART_METHODS, PER_PART_REFUSED, EditorModel, ring_label
 from .recompute import Recomputer
 from .triangle_picker import install_picker
 
@@ -94,6 +94,7 @@ class MainWindow(QMainWindow):
         self.recompute = Recomputer(self.model, self)  # before the views: they redraw after it
         self.canvas = Canvas(self.model)
         self.canvas.part_clicked.connect(self.select_part)
+        self.canvas.message.connect(lambda text: self.statusBar().showMessage(text))
 
         # options panel
         self.combos = {}
@@ -216,6 +217,7 @@ class MainWindow(QMainWindow):
         action(e, "Redo", self.model.redo, QKeySequence.Redo)
         action(e, "Draw source", lambda: self.canvas.start_drawing("source"))
         action(e, "Draw target", lambda: self.canvas.start_drawing("target"))
+        action(e, "Draw a hole in the selected shape", self.canvas.start_hole)
         v = self.menuBar().addMenu("&View")
         self.compare_action = action(v, "Compare side by side", self.toggle_compare)
         self.compare_action.setCheckable(True)
@@ -254,23 +256,28 @@ class MainWindow(QMainWindow):
         A certificate not computed yet is computed in the background (it takes
         longer than the morph); the badge reads "checking..." meanwhile.
         """
-        meta = morph.meta if morph is not None else {}
         if self.recompute.certify(morph):
             self.certificate.setText("checking...")
             self.certificate.setStyleSheet("color: #777777")
             self.certificate.setToolTip("checking whether the outline stays simple")
             return
-        certified = meta.get("certified")
+        cert = self.recompute.certificate(morph)
+        certified = cert["certified"]
         if certified is True:
             self.certificate.setText("certified")
             self.certificate.setStyleSheet("color: #2a7a2a; font-weight: bold")
             self.certificate.setToolTip("the outline is simple for every t")
         elif certified is False:
-            t = meta.get("first_invalid_t")
+            t = cert["first_invalid_t"]
             self.certificate.setText("crosses itself" if t is None
                                      else f"first crossing at t = {t:.2f}")
             self.certificate.setStyleSheet("color: #d62728; font-weight: bold")
             self.certificate.setToolTip("the outline crosses itself from this time on")
+        elif morph is not None and len(morph.rings) > 1:  # no certificate for these (yet)
+            self.certificate.setText("not certified")
+            self.certificate.setStyleSheet("color: #777777")
+            self.certificate.setToolTip(cert["reason"] or "no certificate for this morph of "
+                                        "several rings: check the frames on the timeline")
         else:
             self.certificate.setText("")
             self.certificate.setToolTip("")
@@ -280,6 +287,15 @@ class MainWindow(QMainWindow):
         row = self.parts.currentRow()
         self.parts.blockSignals(True)
         self.parts.clear()
+        plan = self.model.ring_plan if dec is None else None
+        self.parts_label.setText("Parts (shift-click one on the canvas):" if self.model.simple
+                                 else "Rings (shift-click a part on the canvas):")
+        for k, ring in enumerate(plan or ()):  # shapes with holes: the rings, no per-part methods
+            self.parts.addItem(ring_label(k, ring))
+            self.parts.item(k).setToolTip(
+                f"depth {ring.depth}; source ring {ring.source}, target ring {ring.target}; "
+                + ", ".join(f"{what} {t0:.2f}-{t1:.2f}" for what, (t0, t1)
+                            in sorted(ring.windows.items())))
         if dec is not None:
             chosen = self.model.morph.meta.get("part_methods", {})
             own = self.model.part_methods
@@ -304,7 +320,8 @@ class MainWindow(QMainWindow):
             self.canvas.highlight = row if row >= 0 else None
             self.canvas.redraw()
         self.part_method.blockSignals(True)
-        self.part_method.setEnabled(row >= 0)
+        self.part_method.setEnabled(row >= 0 and self.model.simple)
+        self.part_method.setToolTip("" if self.model.simple else PER_PART_REFUSED)
         current = self.model.part_methods.get(row) if row >= 0 else None
         self.part_method.setCurrentIndex(max(self.part_method.findData(current), 0))
         self.part_method.blockSignals(False)
@@ -347,10 +364,10 @@ class MainWindow(QMainWindow):
             return None
 
     def import_svg(self, role, path):
-        from growmorph.io.svg_in import parse_source, read_shape
+        from growmorph.io.svg_in import parse_source, read_input
 
         def load():
-            self.model.set_shape(role, read_shape(path))
+            self.model.set_shape(role, read_input(path))
             self.imported[role] = parse_source(path)[0]
 
         return self._guard(load)
@@ -366,9 +383,9 @@ class MainWindow(QMainWindow):
             self.import_svg(role, path)
 
     def import_glyph(self, role, char, font="DejaVu Sans"):
-        from growmorph.study.datasets import glyph
+        from .model import glyph_shape
 
-        return self._guard(lambda: self.model.set_shape(role, glyph(char, font)))
+        return self._guard(lambda: self.model.set_shape(role, glyph_shape(char, font)))
 
     def glyph_dialog(self, role):
         char, ok = QInputDialog.getText(self, f"{role} from a glyph", "Character:")
@@ -535,7 +552,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     app = QApplication.instance() or QApplication(sys.argv[:1])
     try:
-        from growmorph.io.svg_in import parse_source, read_shape
+        from growmorph.io.svg_in import parse_source, read_input
 
         inputs = [p for p in (args.project, *(parse_source(getattr(args, r))[0]
                                               for r in ("source", "target")
@@ -556,7 +573,7 @@ def main(argv=None) -> int:
             model = EditorModel()
         for role in ("source", "target"):
             if getattr(args, role):
-                model.set_shape(role, read_shape(getattr(args, role)))
+                model.set_shape(role, read_input(getattr(args, role)))
         if args.method:
             model.set_option("method", args.method)
         if args.time is not None:

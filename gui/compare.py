@@ -1,12 +1,12 @@
 """Side by side: the same pair with another method, at the same time, next to the canvas."""
 
-from PySide6.QtGui import QBrush, QColor, QPainter, QPainterPath, QPen
+from PySide6.QtGui import QBrush, QColor, QPainter, QPen
 from PySide6.QtWidgets import QComboBox, QGraphicsScene, QGraphicsView, QVBoxLayout, QWidget
 
 import growmorph
 from growmorph.errors import GrowmorphError
 
-from .canvas import FRAME_FILL, _polygon
+from .canvas import FRAME_FILL, _rings_path
 
 
 class CompareView(QWidget):
@@ -61,9 +61,8 @@ class CompareView(QWidget):
             if self._error is not None:
                 scene.addText(str(self._error))
             return
-        path = QPainterPath()
-        path.addPolygon(_polygon(m.at(self.model.time)))
-        path.closeSubpath()
+        f = m.at(self.model.time)
+        path = _rings_path([f[lo:hi] for lo, hi in m.rings])  # even-odd: holes stay open
         scene.addPath(path, QPen(QColor("#1d3d6b"), 0), QBrush(FRAME_FILL))
         frames = m.frames(21)
         lo, hi = frames.reshape(-1, 2).min(axis=0), frames.reshape(-1, 2).max(axis=0)

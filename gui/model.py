@@ -14,6 +14,17 @@ shapes move, the part does not. A choice whose part is gone is not applied
 and is listed in :attr:`EditorModel.dropped_part_methods`. :attr:`dirty`
 compares the undo history with the state last saved, so undoing back to it
 is clean again.
+
+A shape is kept as its rings (:class:`ShapeRings`): one ring for a simple
+outline, exactly as drawn or imported, or pieces with holes (an SVG
+compound path, a glyph such as "B"). A placement moves, turns and scales
+all rings of a shape about one centre, the mean of all its vertices (for
+one ring, the ring's mean as before). Editing a vertex or drawing a hole
+bakes the placement in, as vertex edits always did: the shape as drawn
+becomes the new shape. Per-part methods are for two simple shapes: with
+holes or several pieces the library pairs the rings itself and refuses
+them, so the model neither applies nor accepts them then, and keeps the
+stored ones for when the shapes are simple again.
 """
 
 import json
@@ -31,10 +42,13 @@ from growmorph.errors import GrowmorphError, InvalidOptionError
 from growmorph.io.atomic import write_text
 
 __all__ = ["FORMAT", "ROLES", "EditorModel", "PartChoice", "Placement", "ProjectError",
-           "Result"]
+           "Result", "ShapeRings", "glyph_shape", "ring_label"]
 
 FORMAT = "growmorph-project"
-VERSION = 2  # 2: a per-part method is stored with its part's outline; 1 (by id) still reads
+#: 3: shapes of several rings ("polygons"); 2: a per-part method stored with its part's
+#: outline; 1: per-part methods by id. Every version still reads.
+VERSION = 3
+READS = (1, 2, 3)
 ROLES = ("source", "target")
 OPTION_CHOICES = {
     "method": opt.methods(),
@@ -52,6 +66,9 @@ PART_METHODS = opt.part_methods()
 MATCH_OVERLAP = 0.5
 #: The shape each kind of part belongs to.
 PART_ROLE = {"vanish": "source", "grow": "target"}
+#: Why per-part methods are off for shapes with holes or several pieces.
+PER_PART_REFUSED = ("per-part methods are for two simple shapes; with holes or several "
+                    "pieces the rings are paired and grown by the method chosen above")
 
 
 class ProjectError(GrowmorphError):
@@ -144,6 +161,254 @@ def _region(ring):
     return poly if poly.is_valid else poly.buffer(0)
 
 
+def _checked(ring, what: str) -> np.ndarray:
+    """A ring as a new (N, 2) float64 array of at least 3 finite points, or an error."""
+    new = np.array(ring, dtype=np.float64)
+    if new.ndim != 2 or new.shape[1] != 2 or len(new) < 3 or not np.isfinite(new).all():
+        raise GrowmorphError(f"{what}: expected an (N, 2) array of at least 3 finite points")
+    return new
+
+
+def _open_coords(ring) -> np.ndarray:
+    """A shapely ring's coordinates without the closing duplicate."""
+    return np.asarray(ring.coords, dtype=np.float64)[:-1, :2]
+
+
+@dataclass(frozen=True, eq=False)
+class ShapeRings:
+    """A shape as the editor keeps it: pieces, each an exterior and its holes.
+
+    Rings are ``(N, 2)`` arrays as drawn or imported (no closing vertex, any
+    orientation): the editor addresses vertices by index, so it never
+    reorders or normalises them; the library does that when it morphs.
+
+    Attributes
+    ----------
+    polygons : tuple of tuple of (N, 2) float64
+        Per piece its exterior first, then its holes.
+    """
+
+    polygons: tuple
+
+    @classmethod
+    def of(cls, shape, role: str = "shape") -> "ShapeRings":
+        """From an ``(N, 2)`` ring, a shapely Polygon (holes too) or MultiPolygon.
+
+        Each ring is checked to be at least 3 finite points; how the rings sit
+        together is the library's to check when it morphs (the error then
+        shows in the editor, as for any outline).
+        """
+        if isinstance(shape, cls):
+            return shape
+        from shapely.geometry import MultiPolygon, Polygon
+
+        if isinstance(shape, MultiPolygon):
+            pieces = list(shape.geoms)
+        elif isinstance(shape, Polygon):
+            pieces = [shape]
+        else:
+            return cls(((_checked(shape, role),),))
+        if not pieces or any(p.is_empty for p in pieces):
+            raise GrowmorphError(f"{role}: the shape is empty")
+        return cls(tuple(
+            (_checked(_open_coords(p.exterior), f"{role}: piece {k} exterior"),
+             *(_checked(_open_coords(h), f"{role}: piece {k} hole {j}")
+               for j, h in enumerate(p.interiors)))
+            for k, p in enumerate(pieces)))
+
+    @property
+    def simple(self) -> bool:
+        """One ring: one piece without holes."""
+        return len(self.polygons) == 1 and len(self.polygons[0]) == 1
+
+    @property
+    def rings(self) -> list:
+        """Every ring: per piece its exterior, then its holes (the library's ring order)."""
+        return [r for poly in self.polygons for r in poly]
+
+    @property
+    def kinds(self) -> list:
+        """``'exterior'`` or ``'hole'`` for each ring of :attr:`rings`."""
+        return [k for poly in self.polygons for k in ("exterior",) + ("hole",) * (len(poly) - 1)]
+
+    @property
+    def centre(self) -> np.ndarray:
+        """The mean of all vertices: what a placement turns and scales about."""
+        rings = self.rings
+        return rings[0].mean(axis=0) if len(rings) == 1 else np.concatenate(rings).mean(axis=0)
+
+    def map(self, fn) -> "ShapeRings":
+        """The same structure with ``fn(ring)`` for every ring."""
+        return ShapeRings(tuple(tuple(fn(r) for r in poly) for poly in self.polygons))
+
+    def replaced(self, index: int, ring) -> "ShapeRings":
+        """The shape with ring ``index`` (in :attr:`rings` order) replaced."""
+        k, out = 0, []
+        for poly in self.polygons:
+            out.append(tuple(ring if k + j == index else r for j, r in enumerate(poly)))
+            k += len(poly)
+        if not 0 <= index < k:
+            raise InvalidOptionError(f"ring {index!r}: the shape has rings 0 to {k - 1}")
+        return ShapeRings(tuple(out))
+
+    def with_hole(self, piece: int, ring) -> "ShapeRings":
+        polys = list(self.polygons)
+        polys[piece] = (*polys[piece], ring)
+        return ShapeRings(tuple(polys))
+
+    def morph_input(self):
+        """What the library morphs: the ring itself when simple, else a shapely geometry."""
+        if self.simple:
+            return self.polygons[0][0]
+        from shapely.geometry import MultiPolygon, Polygon
+
+        pieces = [Polygon(poly[0], list(poly[1:])) for poly in self.polygons]
+        return pieces[0] if len(pieces) == 1 else MultiPolygon(pieces)
+
+    def describe(self) -> str:
+        holes = sum(len(p) - 1 for p in self.polygons)
+        n = len(self.polygons)
+        text = f"{n} piece{'s' if n > 1 else ''}"
+        return text + (f" with {holes} hole{'s' if holes > 1 else ''}" if holes else "")
+
+    def to_json(self) -> list:
+        return [[r.tolist() for r in poly] for poly in self.polygons]
+
+    @classmethod
+    def from_json(cls, data, role: str) -> "ShapeRings":
+        polys = []
+        for k, poly in enumerate(data):
+            if not len(poly):
+                raise ValueError(f"{role}: piece {k} has no rings")
+            rings = []
+            for j, ring in enumerate(poly):
+                r = np.asarray(ring, dtype=np.float64)
+                if r.ndim != 2 or r.shape[1] != 2 or not np.isfinite(r).all():
+                    raise ValueError(f"{role}: bad ring {j} of piece {k}")
+                rings.append(r)
+            polys.append(tuple(rings))
+        if not polys:
+            raise ValueError(f"{role}: no rings")
+        return cls(tuple(polys))
+
+
+def _even_odd_shape(contours):
+    """Contours that neither cross nor touch, filled even-odd: a Polygon or MultiPolygon.
+
+    A contour inside an even number of others is an exterior, inside an odd
+    number a hole of the innermost contour around it. Read from each
+    contour's first vertex (nested contours contain one another wholly).
+    """
+    import shapely
+    from shapely.geometry import MultiPolygon, Polygon
+
+    polys = [Polygon(c) for c in contours]
+    inside = np.array([[j != i and shapely.contains_xy(polys[j], *contours[i][0])
+                        for j in range(len(contours))] for i in range(len(contours))])
+    depth = inside.sum(axis=1)
+    holes = {i: [] for i in np.flatnonzero(depth % 2 == 0)}
+    for i in np.flatnonzero(depth % 2 == 1):
+        around = np.flatnonzero(inside[i])
+        parent = around[np.argmax(depth[around])]
+        holes[parent].append(contours[i])
+    pieces = [Polygon(contours[i], holes[i]) for i in sorted(holes)]
+    return pieces[0] if len(pieces) == 1 else MultiPolygon(pieces)
+
+
+def glyph_shape(char: str, font: str = "DejaVu Sans", size: float = 100.0):
+    """A glyph's outline: a ring when it has one contour, else its pieces with holes.
+
+    One contour gives exactly :func:`growmorph.study.datasets.glyph`'s ring.
+    Several ("B", "8", "i", "%") are filled even-odd, as a font's
+    non-overlapping contours are, into a shapely Polygon or MultiPolygon.
+
+    Raises
+    ------
+    InvalidShapeError
+        Not one character, or contours the library cannot take.
+    """
+    from growmorph.errors import UnsupportedShapeError
+    from growmorph.shapes import as_polygons
+    from growmorph.study.datasets import glyph
+
+    try:
+        return glyph(char, font, size)
+    except UnsupportedShapeError:
+        pass
+    from matplotlib.font_manager import FontProperties
+    from matplotlib.textpath import TextPath
+
+    path = TextPath((0, 0), char, size=size, prop=FontProperties(family=font))
+    contours = [np.asarray(p, dtype=np.float64)[:-1]
+                for p in path.to_polygons(closed_only=True) if len(p) >= 4]
+    shape = _even_odd_shape(contours)
+    as_polygons(shape, f"glyph {char!r}")  # the library's checks and messages
+    return shape
+
+
+def ring_label(index: int, plan) -> str:
+    """One line for a ring of a morph of several rings: ``'1: hole, paired, core-increment'``."""
+    if plan.source is not None and plan.target is not None:
+        fate = "paired"
+    elif plan.target is None:
+        fate = "closes" if plan.kind == "hole" else "vanishes"
+    else:
+        fate = "opens" if plan.kind == "hole" else "appears"
+    return f"{index}: {plan.kind}, {fate}, {plan.motion}"
+
+
+#: What the material does in a part of a hole: where a hole's region vanishes, material
+#: grows in; where it grows, material vanishes.
+HOLE_MATERIAL = {"vanish": "grow", "grow": "vanish"}
+
+
+def ring_regions(morph) -> dict:
+    """The decomposition of a morph of several rings, as regions to draw.
+
+    Returns
+    -------
+    dict
+        ``"core"``: the material the morph never touches (a shapely
+        geometry): the cores of the paired exteriors, less every hole's
+        region (source and target), plus the cores of pieces inside holes,
+        depth by depth. ``"parts"``: ``(ring index, kind, geometry)`` for the
+        parts of every paired ring and for every unpaired ring, ``kind``
+        being what the *material* does there (``'vanish'`` or ``'grow'``):
+        a hole's part in which the hole vanishes is material growing in
+        (:data:`HOLE_MATERIAL`). An unpaired exterior vanishes or grows
+        whole; an unpaired hole closes (material grows) or opens.
+        ``"points"``: ``(ring index, (x, y))`` where an unpaired ring is
+        collapsed.
+    """
+    from shapely.geometry import Polygon
+
+    plans = morph.meta.get("ring_plan") or []
+    start, end = morph.at(0.0), morph.at(1.0)
+    core, parts, points = Polygon(), [], []
+    for depth in sorted({p.depth for p in plans}):
+        for k, plan in enumerate(plans):
+            if plan.depth != depth:
+                continue
+            lo, hi = morph.rings[k]
+            dec = plan.morph.meta.get("decomposition") if (
+                plan.morph is not None and plan.motion == "core-increment") else None
+            flip = HOLE_MATERIAL if plan.kind == "hole" else {"vanish": "vanish", "grow": "grow"}
+            if dec is not None:
+                parts.extend((k, flip[p.kind], _region(p.ring)) for p in dec.parts)
+                if plan.kind == "exterior":
+                    core = core.union(_region(dec.core))
+            elif plan.target is None or plan.source is None:
+                ring = (start if plan.target is None else end)[lo:hi]
+                parts.append((k, flip["vanish" if plan.target is None else "grow"], _region(ring)))
+                if plan.point is not None:
+                    points.append((k, tuple(plan.point)))
+            if plan.kind == "hole":
+                for ring in (start[lo:hi], end[lo:hi]):
+                    if abs(_region(ring).area) > 0:
+                        core = core.difference(_region(ring))
+    return {"core": core, "parts": parts, "points": points}
+
+
 def match_choices(choices, decomposition, local) -> tuple:
     """Which part each choice belongs to now: ``({part id: method}, dropped choices)``.
 
@@ -191,7 +456,7 @@ def claims(choices, decomposition, local) -> dict:
 
 @dataclass
 class _State:
-    outlines: dict = field(default_factory=dict)  # role -> (N, 2) ring as drawn or imported
+    outlines: dict = field(default_factory=dict)  # role -> ShapeRings as drawn or imported
     placements: dict = field(default_factory=dict)  # role -> Placement
     options: dict = field(default_factory=lambda: {
         "method": opt.default_method(), "schedule": None, "timing": "steps",
@@ -215,6 +480,7 @@ class EditorModel:
         self._undo, self._redo = [], []
         self._observers = []
         self._cache = None
+        self._regions = None  # (morph, its ring_regions)
         self._last = Result(None, None)  # the latest result, shown while one is pending
         self.version = 0  # counts edits, so a result computed elsewhere can be matched to its state
         self.defer = False  # set by the editor while a slow morph is computed off the UI thread
@@ -289,24 +555,24 @@ class EditorModel:
         return bool(self._redo)
 
     # -- shapes ----------------------------------------------------------------------
-    def set_shape(self, role: str, ring, merge: bool = False):
-        """Put an outline in a role (replacing the old one, placement reset).
+    def set_shape(self, role: str, shape, merge: bool = False):
+        """Put a shape in a role (replacing the old one, placement reset).
 
-        Vertex edits bake the placement in: the edited outline, as drawn,
-        becomes the new outline. ``merge`` joins a vertex drag into one step.
+        ``shape`` is an ``(N, 2)`` ring, a shapely Polygon (holes too), a
+        MultiPolygon or a :class:`ShapeRings`. Vertex edits bake the
+        placement in: the edited shape, as drawn, becomes the new shape.
+        ``merge`` joins a vertex drag into one step.
         """
         if role not in ROLES:
             raise InvalidOptionError(f"role: expected one of {ROLES}, got {role!r}")
-        new = np.array(ring, dtype=np.float64)
-        if new.ndim != 2 or new.shape[1] != 2 or len(new) < 3 or not np.isfinite(new).all():
-            raise GrowmorphError(f"{role}: expected an (N, 2) array of at least 3 finite points")
+        new = ShapeRings.of(shape, role)
         st = self._state
         old = (st.outlines.get(role), st.placements.get(role))
         old_choices = st.choices
         # The new outline is given as drawn: its frame is the drawing's. Choices on this
         # shape's parts move into it, so they stay tied to the same parts.
         if old[0] is not None and old[1] is not None:
-            centre = old[0].mean(axis=0)
+            centre = old[0].centre
             new_choices = tuple(
                 replace(c, ring=old[1].apply(c.ring, centre)) if c.role == role else c
                 for c in old_choices)
@@ -328,23 +594,98 @@ class EditorModel:
 
         self._apply("shapes", do, undo, merge_key=("shape", role) if merge else None)
 
-    def outline(self, role: str):
-        """The outline as stored (before placement), or None."""
+    def set_ring(self, role: str, index: int, ring, merge: bool = False):
+        """Replace one ring of a shape by ``ring`` as drawn (a vertex edit).
+
+        The placement is baked in (see :meth:`set_shape`); ``index`` counts
+        the rings as :attr:`ShapeRings.rings` does (0: the only ring of a
+        simple shape, where this is ``set_shape(role, ring)``).
+        """
+        shape = self.placed_shape(role)
+        if shape is None:
+            raise InvalidOptionError(f"no {role} shape to edit: import or draw one first")
+        self.set_shape(role, shape.replaced(index, _checked(ring, role)), merge=merge)
+
+    def add_hole(self, role: str, ring):
+        """Cut a hole, drawn as ``ring``, into the piece of the shape that holds it.
+
+        The hole goes to the piece whose exterior contains it; the shape as
+        drawn becomes the new shape (placement baked in, one undo step).
+
+        Raises
+        ------
+        InvalidShapeError
+            No piece contains the hole, or the shape with it is not one the
+            library takes (the hole crosses or touches another, or the
+            outline); nothing changes then.
+        """
+        from shapely.geometry import Polygon
+
+        from growmorph.errors import InvalidShapeError
+        from growmorph.shapes import as_polygons
+
+        shape = self.placed_shape(role)
+        if shape is None:
+            raise InvalidOptionError(f"no {role} shape to cut a hole in: import or draw one first")
+        hole = _checked(ring, f"{role}: hole")
+        drawn = _region(hole)
+        pieces = [k for k, poly in enumerate(shape.polygons)
+                  if drawn.area > 0 and _region(poly[0]).contains(drawn)]
+        if not pieces:
+            raise InvalidShapeError(
+                f"{role}: a hole must be drawn inside the shape, clear of its outline; "
+                "this one is not inside any of its pieces")
+        new = shape.with_hole(pieces[0], hole)
+        if not Polygon(hole).is_valid:
+            raise InvalidShapeError(f"{role}: the hole crosses itself; draw it again")
+        as_polygons(new.morph_input(), role)  # the library's checks, word for word
+        self.set_shape(role, new)
+
+    def shape(self, role: str):
+        """The :class:`ShapeRings` as stored (before placement), or None."""
         return self._state.outlines.get(role)
+
+    def outline(self, role: str):
+        """A simple shape's ring as stored (before placement), or None.
+
+        For a shape of several rings, its first exterior (see :meth:`shape`).
+        """
+        shape = self._state.outlines.get(role)
+        return None if shape is None else shape.rings[0]
+
+    def is_simple(self, role: str) -> bool:
+        """Whether the role's shape is one ring (True when there is none)."""
+        shape = self._state.outlines.get(role)
+        return shape is None or shape.simple
 
     def placement(self, role: str) -> Placement:
         return self._state.placements.get(role, Placement())
 
-    def placed(self, role: str):
-        """The outline with its placement applied, or None."""
-        ring = self._state.outlines.get(role)
-        if ring is None:
+    def placed_shape(self, role: str):
+        """The :class:`ShapeRings` with the placement applied to every ring, or None."""
+        shape = self._state.outlines.get(role)
+        if shape is None:
             return None
-        return self.placement(role).apply(ring, ring.mean(axis=0))
+        placement, centre = self.placement(role), shape.centre
+        return shape.map(lambda ring: placement.apply(ring, centre))
+
+    def placed_rings(self, role: str):
+        """Every ring of the shape as drawn (:attr:`ShapeRings.rings` order), or None."""
+        shape = self.placed_shape(role)
+        return None if shape is None else shape.rings
+
+    def placed(self, role: str):
+        """The shape as drawn, as the library takes it, or None.
+
+        The ``(N, 2)`` ring of a simple shape (as always); a shapely Polygon
+        with holes or a MultiPolygon for a shape of several rings.
+        """
+        shape = self.placed_shape(role)
+        return None if shape is None else shape.morph_input()
 
     def _local(self):
         """``local(role, points)``: points as drawn, in the role's outline coordinates."""
-        frames = {r: (self.placement(r), self._state.outlines[r].mean(axis=0))
+        frames = {r: (self.placement(r), self._state.outlines[r].centre)
                   for r in ROLES if r in self._state.outlines}
 
         def local(role, points):
@@ -416,7 +757,12 @@ class EditorModel:
         return self._state.choices
 
     def _can_choose(self) -> bool:
-        return self._state.options["method"] in GROWTH_METHODS and self.ready
+        return self._state.options["method"] in GROWTH_METHODS and self.ready and self.simple
+
+    @property
+    def simple(self) -> bool:
+        """Whether both shapes (those there are) are one ring each: per-part methods apply."""
+        return all(self.is_simple(r) for r in ROLES)
 
     def set_part_method(self, part_id: int, method):
         """Set one part's growing method; ``None`` goes back to the global method.
@@ -433,6 +779,8 @@ class EditorModel:
         if method is not None and method not in PART_METHODS:
             raise InvalidOptionError(f"part method: expected one of {PART_METHODS}, "
                                      f"got {method!r}")
+        if not self.simple:
+            raise InvalidOptionError(PER_PART_REFUSED)
         dec = self.decomposition
         ids = [p.id for p in dec.parts] if dec is not None else []
         if isinstance(part_id, bool) or not isinstance(part_id, (int, np.integer)) \
@@ -491,7 +839,7 @@ class EditorModel:
         opts = dict(self._state.options)
         method = opts.pop("method")
         kwargs = {k: opts[k] for k in GROWTH_OPTIONS} if method in GROWTH_METHODS else {}
-        choices = self._state.choices if method in GROWTH_METHODS else ()
+        choices = self._state.choices if method in GROWTH_METHODS and self.simple else ()
         local = self._local()
 
         def compute():
@@ -556,25 +904,69 @@ class EditorModel:
 
     @property
     def decomposition(self):
-        """The core and parts of a core-increment morph, or None."""
+        """The core and parts of a core-increment morph of two simple shapes, or None."""
         m = self.morph
         return None if m is None else m.meta.get("decomposition")
 
+    @property
+    def ring_plan(self):
+        """How each ring moves, for a core-increment morph of several rings, or None.
+
+        One :class:`growmorph.core_increment.compound.RingPlan` per ring of
+        ``morph.rings``.
+        """
+        m = self.morph
+        return None if m is None else m.meta.get("ring_plan")
+
+    @property
+    def ring_regions(self):
+        """The decomposition of a morph of several rings as regions (:func:`ring_regions`)."""
+        m = self.morph
+        if m is None or not self.ring_plan:
+            return None
+        if self._regions is None or self._regions[0] is not m:
+            self._regions = (m, ring_regions(m))
+        return self._regions[1]
+
     def frame(self, t=None):
-        """The morph's outline at ``t`` (default: the model's time), or None."""
+        """The morph's vertices at ``t`` (default: the model's time), or None."""
         m = self.morph
         return None if m is None else m.at(self.time if t is None else t)
 
-    def crossing_frames(self, frames: int = 21) -> np.ndarray:
+    def frame_rings(self, t=None):
+        """The morph's rings at ``t`` (split by ``morph.rings``), or None."""
         m = self.morph
-        return np.zeros(frames, int) if m is None else growmorph.crossing_frames(m.frames(frames))
+        if m is None:
+            return None
+        f = m.at(self.time if t is None else t)
+        return [f[lo:hi] for lo, hi in m.rings]
+
+    def crossing_frames(self, frames: int = 21) -> np.ndarray:
+        """Per frame, how many crossings (0 at both ends: they are the inputs).
+
+        One ring: proper crossings (:func:`growmorph.crossing_frames`).
+        Several: 1 for a frame whose rings cross or touch, one another or
+        themselves (its even-odd region, :meth:`growmorph.Morph.geometry`, is
+        invalid for GEOS), else 0; a ring collapsed to a point is absent.
+        """
+        m = self.morph
+        if m is None:
+            return np.zeros(frames, int)
+        if len(m.rings) == 1:
+            return growmorph.crossing_frames(m.frames(frames))
+        import shapely
+
+        out = np.zeros(frames, int)
+        for k, t in enumerate(np.linspace(0.0, 1.0, frames)[1:-1], start=1):
+            out[k] = int(not shapely.is_valid(m.geometry(t)))
+        return out
 
     # -- files -------------------------------------------------------------------------
     def to_dict(self) -> dict:
         st = self._state
         return {
             "format": FORMAT, "version": VERSION,
-            "shapes": {r: {"outline": st.outlines[r].tolist(),
+            "shapes": {r: {"polygons": st.outlines[r].to_json(),
                            "placement": vars(self.placement(r)).copy()}
                        for r in ROLES if r in st.outlines},
             "options": dict(st.options),
@@ -616,17 +1008,20 @@ class EditorModel:
         try:
             if data.get("format") != FORMAT:
                 raise ValueError(f"not a {FORMAT} file")
-            if data.get("version") not in (1, VERSION):
+            if data.get("version") not in READS:
                 raise ValueError(f"version {data.get('version')!r} is not supported "
-                                 f"(this editor reads versions 1 and {VERSION})")
+                                 f"(this editor reads versions 1 to {VERSION})")
             st = model._state
             for role, shape in data.get("shapes", {}).items():
                 if role not in ROLES:
                     raise ValueError(f"unknown role {role!r}")
-                ring = np.asarray(shape["outline"], dtype=np.float64)
-                if ring.ndim != 2 or ring.shape[1] != 2 or not np.isfinite(ring).all():
-                    raise ValueError(f"{role}: bad outline")
-                st.outlines[role] = ring
+                if "polygons" in shape:  # version 3 (read whatever the version says)
+                    st.outlines[role] = ShapeRings.from_json(shape["polygons"], role)
+                else:  # versions 1 and 2: one ring
+                    ring = np.asarray(shape["outline"], dtype=np.float64)
+                    if ring.ndim != 2 or ring.shape[1] != 2 or not np.isfinite(ring).all():
+                        raise ValueError(f"{role}: bad outline")
+                    st.outlines[role] = ShapeRings(((ring,),))
                 st.placements[role] = Placement(**{k: float(v) for k, v in
                                                    shape.get("placement", {}).items()})
             for name, value in data.get("options", {}).items():

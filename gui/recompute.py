@@ -10,7 +10,10 @@ discards it if the state changed meanwhile.
 The validity certificate of a morph (``meta["certified"]``, exact but
 slower than the morph itself) is always computed in the worker: the
 editor asks for it with :meth:`Recomputer.certify` and the model tells its
-observers ``"certified"`` when it is there.
+observers ``"certified"`` when it is there. A certificate the library
+cannot give (a morph of several rings before it certifies those, or one
+that fails) is no certificate: :meth:`Recomputer.certificate` reports it as
+``None`` with the reason, never raises.
 """
 
 from PySide6.QtCore import QObject, QRunnable, QThreadPool, QTimer, Signal
@@ -24,16 +27,31 @@ class _Done(QObject):
     certified = Signal(int, object)
 
 
+def _read_certificate(morph) -> dict:
+    """``{"certified", "first_invalid_t", "reason"}`` of a morph (computed if need be).
+
+    ``certified`` is None when the morph has no certificate or the library
+    cannot give one; ``reason`` then says why, if it raised.
+    """
+    try:
+        certified = morph.meta.get("certified")
+        return {"certified": certified, "first_invalid_t": morph.meta.get("first_invalid_t"),
+                "reason": ""}
+    except Exception as err:  # noqa: BLE001  (a missing certificate must not stop the editor)
+        return {"certified": None, "first_invalid_t": None, "reason": str(err)}
+
+
 class _Certify(QRunnable):
     def __init__(self, version, morph, done):
         super().__init__()
         self.version, self.morph, self.done = version, morph, done
 
     def run(self):
+        result = None
         try:
-            self.morph.meta.get("certified")  # computes the certificate, if the morph has one
+            result = _read_certificate(self.morph)  # computes it, if the morph has one
         finally:
-            self.done.certified.emit(self.version, self.morph)
+            self.done.certified.emit(self.version, (self.morph, result))
 
 
 class _Job(QRunnable):
@@ -59,6 +77,7 @@ class Recomputer(QObject):
         self._done.certified.connect(self._certified)
         self._certifying = None  # the latest morph whose certificate was asked for
         self._checked = None  # the latest morph whose certificate job is done
+        self._result = None  # (morph, what _read_certificate said) of the latest job
         self.certificates = QThreadPool(self)  # its own thread: a morph never waits for one
         self.certificates.setMaxThreadCount(1)
         self.timer = QTimer(self)
@@ -90,7 +109,12 @@ class Recomputer(QObject):
 
         False once ``meta`` holds it (or has none to give).
         """
-        if morph is None or "certified" in morph.meta or morph is self._checked:
+        if morph is None or morph is self._checked:
+            return False
+        try:
+            if "certified" in morph.meta:
+                return False
+        except Exception:  # noqa: BLE001  (an odd meta: nothing to wait for)
             return False
         if morph is not self._certifying:
             self._certifying = morph
@@ -98,8 +122,29 @@ class Recomputer(QObject):
             self.certificates.start(_Certify(self.model.version, morph, self._done))
         return True
 
-    def _certified(self, version, morph):
+    def certificate(self, morph) -> dict:
+        """``{"certified": True/False/None, "first_invalid_t", "reason"}``; never raises.
+
+        Read from the morph once :meth:`certify` says it is there (None:
+        the morph has none, or the library could not give one: see
+        ``reason``).
+        """
+        if morph is None:
+            return {"certified": None, "first_invalid_t": None, "reason": ""}
+        if self._result is not None and self._result[0] is morph and self._result[1]:
+            return self._result[1]
+        try:
+            known = "certified" in morph.meta
+        except Exception:  # noqa: BLE001
+            known = False
+        if not known and morph is not self._checked:
+            return {"certified": None, "first_invalid_t": None, "reason": ""}
+        return _read_certificate(morph)
+
+    def _certified(self, version, done):
+        morph, result = done
         self._checked = morph
+        self._result = (morph, result)
         if morph is self._certifying:
             self._certifying = None
         if version == self.model.version:
