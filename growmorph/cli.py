@@ -4,6 +4,7 @@
     growmorph demo [--out DIR] [--example NAME]
     growmorph inspect FILE.svg
     growmorph compare PAIRS.json --methods perimeter,linear,... --out DIR
+                      [--workers N | --scheduler tcp://host:8786] [--resume]
     growmorph mesh A.obj B.ply -o morph.glb [--gif morph.gif] [--png strip.png]
                    [--anchor I J] [--weights mean-value|tutte|harmonic] [--frame T out.obj]
 
@@ -41,9 +42,10 @@ from .geometry import signed_area
 from .io.atomic import check_target, is_stdout, write_text
 from .io.svg_in import list_shapes, parse_source, read_input, read_shape
 from .shapes import describe, is_simple
+from .tolerance import MAX_CHORD, TINY, tol
 
 #: Methods that morph shapes with holes and several pieces.
-RING_METHODS = ("linear",)
+RING_METHODS = ("linear", "perimeter", "half-line", "projection", "geodesic", "auto")
 
 __all__ = ["main"]
 
@@ -72,7 +74,7 @@ def align(source, target, how: str):
         return target - _centroid(target) + _centroid(source)
     lo_s, hi_s = source.min(axis=0), source.max(axis=0)
     lo_t, hi_t = target.min(axis=0), target.max(axis=0)
-    k = (hi_s - lo_s).max() / max((hi_t - lo_t).max(), 1e-300)
+    k = (hi_s - lo_s).max() / max((hi_t - lo_t).max(), TINY)
     return (target - (lo_t + hi_t) / 2) * k + (lo_s + hi_s) / 2
 
 
@@ -91,7 +93,7 @@ def _align_geometry(source, target, how):
     else:
         ls, hs = np.reshape(s.bounds, (2, 2))
         lt, ht = np.reshape(t.bounds, (2, 2))
-        k = (hs - ls).max() / max((ht - lt).max(), 1e-300)
+        k = (hs - ls).max() / max((ht - lt).max(), TINY)
         ct, cs = (lt + ht) / 2, (ls + hs) / 2
         moved = affinity.affine_transform(t, [k, 0, 0, k, *(cs - k * ct)])
     if isinstance(target, np.ndarray):
@@ -328,8 +330,19 @@ def cmd_compare(args):
     metrics = None if "all" in args.metrics else args.metrics
     out = Path(args.out)
     _make_folder(out)
-    table = compare(pairs, methods, frames=args.frames, metrics=metrics, workers=args.workers)
-    table.to_csv(out / "results.csv")
+    results = out / "results.csv"
+    resume = _resume_rows(results) if args.resume else None
+    scheduling = {"chunk_size": args.chunk_size, "checkpoint": results, "resume": resume}
+    if args.scheduler:
+        from .study.cluster import dask_executor
+
+        with dask_executor(args.scheduler) as executor:
+            table = compare(pairs, methods, frames=args.frames, metrics=metrics,
+                            executor=executor, **scheduling)
+    else:
+        table = compare(pairs, methods, frames=args.frames, metrics=metrics,
+                        workers=args.workers, **scheduling)
+    table.to_csv(results)  # the checkpoint has the rows as they came; this, in order
     summary = table.summary()
     write_text(
         f"# Study of {len(pairs)} pairs from {args.pairs}\n\n{args.frames} frames per morph; "
@@ -349,6 +362,30 @@ def cmd_compare(args):
     for path in written:
         print(path)
     return 0
+
+
+def _resume_rows(results):
+    """The rows of an earlier run of the study, said on stderr (``--resume``)."""
+    from .study.checkpoint import read_rows
+    from .study.compare import Table
+    from .study.rows import is_final
+
+    columns, rows = read_rows(results)
+    final = sum(1 for r in rows if isinstance(r.get("status"), str) and is_final(r["status"]))
+    print(f"growmorph: resuming from {results}: {final} finished rows there"
+          if rows else f"growmorph: nothing to resume in {results}; running the whole study",
+          file=sys.stderr)
+    return Table(rows, columns)
+
+
+def _scheduler_address(text):
+    """An argparse ``type``: a Dask scheduler address (checked, not yet connected to)."""
+    from .study.cluster import ClusterError, check_address
+
+    try:
+        return check_address(text)
+    except ClusterError as err:
+        raise argparse.ArgumentTypeError(str(err)) from err
 
 
 #: Weights of the mesh parametrisations (:data:`mesh3d.parametrization.WEIGHTS`; named here
@@ -531,7 +568,7 @@ def _parser():
     ap.add_argument("--version", action="version", version=f"growmorph {__version__}")
     ap.add_argument("--debug", action="store_true", help="show tracebacks of errors")
     sub = ap.add_subparsers(dest="command", required=True)
-    tolerance = _checked(opt.number, "tolerance", 0.0, 0.5, above=True)
+    tolerance = _checked(opt.number, "tolerance", 0.0, MAX_CHORD, above=True)
     subpath = _checked(opt.whole, "subpath", 0)
     default = opt.default_method()
 
@@ -562,8 +599,9 @@ def _parser():
                    help="morph only subpath K's outline of the source shape")
     p.add_argument("--target-subpath", type=subpath, default=None, metavar="K",
                    help="morph only subpath K's outline of the target shape")
-    p.add_argument("--tolerance", type=tolerance, default=1e-3,
-                   help="curve flattening tolerance, relative to the shape (default 0.001)")
+    p.add_argument("--tolerance", type=tolerance, default=tol.chord,
+                   help="curve flattening tolerance, relative to the shape "
+                        f"(default {tol.chord:g})")
     _render_options(p)
     p.set_defaults(func=cmd_morph)
 
@@ -583,15 +621,25 @@ def _parser():
                    help="comma-separated metric groups, or 'all' "
                         "(crossings,first_crossing,area,travel,turning,edges,endpoints,containment)")
     p.add_argument("--out", default="study", help="folder for results.csv, summary.md, *.png")
-    p.add_argument("--workers", type=_checked(opt.whole, "workers", 1), default=None,
-                   help="processes to run in parallel")
+    where = p.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=_checked(opt.whole, "workers", 1), default=None,
+                       help="processes on this machine to run the study in parallel")
+    where.add_argument("--scheduler", type=_scheduler_address, default=None,
+                       metavar="ADDRESS",
+                       help="run the study on a Dask cluster, e.g. tcp://host:8786 (needs "
+                            "pip install 'growmorph[cluster]', and growmorph on the workers)")
+    p.add_argument("--chunk-size", type=_checked(opt.whole, "chunk-size", 1), default=None,
+                   metavar="PAIRS", help="pairs per task (default: about 32 rows per task)")
+    p.add_argument("--resume", action="store_true",
+                   help="keep the finished rows of OUT/results.csv (left by a study that "
+                        "stopped; give the same --frames) and run only the others")
     p.add_argument("--limit", type=_checked(opt.whole, "limit", 1), default=None,
                    help="only the first N pairs")
     p.set_defaults(func=cmd_compare)
 
     p = sub.add_parser("inspect", help="list the shapes an SVG file holds")
     p.add_argument("file")
-    p.add_argument("--tolerance", type=tolerance, default=1e-3)
+    p.add_argument("--tolerance", type=tolerance, default=tol.chord)
     p.set_defaults(func=cmd_inspect)
 
     p = sub.add_parser("mesh", help="morph one disc mesh into another (topology merging)",

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["TINY", "Tolerance", "scale_of", "tol"]
+__all__ = ["MAX_CHORD", "TINY", "Tolerance", "scale_of", "tol"]
 
 
 @dataclass(frozen=True)
@@ -26,12 +26,27 @@ class Tolerance:
     #: Relative slack of comparisons between lengths or areas of one shape
     #: (snapping to a value, "no larger than", monotonicity of an area curve).
     relative: float = 1e-9
+    #: Default largest distance between a curve and its chords when curves and
+    #: arcs are flattened (SVG input), relative to the shape's size.
+    chord: float = 1e-3
+    #: A subpath is closed when its end lies within ``closing * max(1, |start|)``
+    #: of its start: rounding of the path data's numbers, which are absolute
+    #: coordinates, not sizes.
+    closing: float = 1e-9
+    #: Curves are not split into pieces shorter than this share of their
+    #: parameter range when flattened (a bound on the work, 16 halvings).
+    curve_piece: float = 2.0 ** -16
 
 
 tol = Tolerance()
 
 #: The smallest positive float, a floor for sizes and squared lengths.
 TINY = float(np.finfo(np.float64).tiny)
+
+#: The coarsest curve-flattening tolerance (``tol.chord``) the command line
+#: takes, relative to the shape's size: chords half the shape's size away
+#: from its curves no longer draw the shape.
+MAX_CHORD = 0.5
 
 
 def scale_of(*rings) -> float:

@@ -1,25 +1,30 @@
 """The study runner: many pairs x many methods -> one table of metrics.
 
 One bad pair never stops a study: its row gets the error's class name as
-``status`` and empty metrics.
+``status`` and empty metrics. The rows are measured in chunks of pairs
+(:mod:`.rows`) by this process, a process pool, or any
+:class:`concurrent.futures.Executor` such as a Dask cluster's
+(:mod:`.dispatch`); they stream into a checkpoint CSV as they arrive, and a
+study resumes from it (:mod:`.checkpoint`).
 """
 
 import csv
 import io
 import json
 import math
-import time
+from collections import defaultdict, deque
 from concurrent.futures import ProcessPoolExecutor
+from contextlib import ExitStack
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from .._progress import Progress
-from ..api import morph
-from ..errors import GrowmorphError, InvalidOptionError
+from ..errors import InvalidOptionError
 from ..io.atomic import write_text
-from ..morphs import PathMorph
-from . import metrics as M
+from .checkpoint import CheckpointWriter, read_rows
+from .dispatch import plan_chunks, slots_of, stream_rows
+from .rows import is_final, label_of
 
 __all__ = ["METRICS", "Table", "compare"]
 
@@ -116,10 +121,7 @@ class Table:
         return Table(out, tuple(cols))
 
 
-def _label(method, options) -> str:
-    if not options:
-        return method
-    return method + "(" + ",".join(f"{k}={v}" for k, v in sorted(options.items())) + ")"
+_label = label_of  # the plots name methods as the table does
 
 
 def _normalise_methods(methods):
@@ -148,43 +150,10 @@ def _normalise_pairs(pairs):
     return out
 
 
-def _row(task):
-    name, source, target, method, options, frames, groups = task
-    row = {"pair": name, "method": _label(method, options), "status": "ok"}
-    t0 = time.perf_counter()
-    try:
-        m = morph(source, target, method=method, **options)
-        m.frames(frames)
-        row["seconds"] = time.perf_counter() - t0
-        row["vertices"] = m.n_vertices
-        if "crossings" in groups:
-            row["crossing_frames"], row["crossing_share"] = M.crossing_share(m, frames)
-        if "invalid" in groups:
-            row["invalid_frames"], row["invalid_share"] = M.invalid_share(m, frames)
-        if "first_crossing" in groups:
-            row["first_crossing_t"] = (M.first_crossing_time(m) if isinstance(m, PathMorph)
-                                       else None)
-        if "area" in groups:
-            a = M.area_curve(m)
-            row["min_area_ratio"], row["area_monotonic"] = a["min_area_ratio"], a["monotonic"]
-        if "travel" in groups:
-            row["travel"] = M.travel(m)
-        if "turning" in groups:
-            row["turning_distortion"] = M.turning_distortion(m)
-        if "edges" in groups:
-            row["edge_length_distortion"] = M.edge_length_distortion(m)
-        if "endpoints" in groups:
-            row["endpoint_error"] = M.endpoint_error(m)
-        if "containment" in groups:
-            row.update(M.growth_containment(m, frames))
-    except GrowmorphError as err:
-        row["status"] = type(err).__name__
-        row["seconds"] = time.perf_counter() - t0
-    return row
-
 
 def compare(pairs, methods, frames: int = 21, metrics=None, progress=None,
-            workers: int | None = None) -> Table:
+            workers: int | None = None, executor=None, chunk_size: int | None = None,
+            retries: int = 1, checkpoint=None, resume=None) -> Table:
     """Run every method on every pair and measure the morphs.
 
     Parameters
@@ -201,13 +170,41 @@ def compare(pairs, methods, frames: int = 21, metrics=None, progress=None,
     progress : bool, optional
         A progress bar (default: when stderr is a terminal).
     workers : int, optional
-        Processes to run rows in parallel (default: in this process).
+        Processes of a :class:`~concurrent.futures.ProcessPoolExecutor` that
+        this call makes, and makes again if a process dies (default: run in
+        this process). Not with ``executor``.
+    executor : concurrent.futures.Executor, optional
+        Runs the chunks instead: a process pool of your own, a Dask
+        ``distributed.Client(address).get_executor()``, Ray's executor. The
+        workers need growmorph installed; the executor stays open.
+    chunk_size : int, optional
+        Pairs per task; each task measures all the pair's methods. Default:
+        one pair at a time here; with an executor, about 32 rows per task
+        but at least 4 tasks per worker slot (:func:`.dispatch.plan_chunks`).
+    retries : int
+        Times a pair's task may fail on its own (a worker killed, an engine
+        error) and run again; then its rows get status
+        ``"task failed: <error class>"`` and the study goes on.
+    checkpoint : path, optional
+        A CSV the rows are appended to as they arrive (the format of
+        :meth:`Table.to_csv`, in the order they finish), so a study that is
+        killed keeps its rows.
+    resume : path or Table, optional
+        An earlier run's rows, whole or partial (the checkpoint, or
+        ``to_csv``'s file). A row is reused when its ``(pair, method)`` is
+        part of this study, the file has all of this study's columns, and its
+        status is a result (``"ok"`` or a growmorph error); rows of failed
+        tasks and of other errors run again. It may be the same file as
+        ``checkpoint``. ``frames`` is not recorded in the CSV: resume with
+        the frames the study started with.
 
     Returns
     -------
     Table
         Columns ``pair, method, status, vertices, seconds`` and the metrics';
-        ``status`` is ``"ok"`` or the error's class name.
+        ``status`` is ``"ok"`` or the error's class name. Rows are in the
+        order of ``pairs`` x ``methods``, whatever ran them and in whatever
+        order they finished.
 
     Examples
     --------
@@ -221,18 +218,83 @@ def compare(pairs, methods, frames: int = 21, metrics=None, progress=None,
     unknown = set(groups) - set(METRICS)
     if unknown:
         raise InvalidOptionError(f"metrics: unknown {sorted(unknown)}; known: {list(METRICS)}")
-    tasks = [(name, s, t, m, o, frames, groups)
-             for name, s, t in _normalise_pairs(pairs) for m, o in _normalise_methods(methods)]
+    _check_scheduling(workers, executor, chunk_size, retries)
+    pair_list, method_list = _normalise_pairs(pairs), _normalise_methods(methods)
     columns = BASE_COLUMNS + tuple(c for g in groups for c in METRICS[g])
-    rows = []
-    with Progress(len(tasks), "comparing", progress) as bar:
-        if workers and workers > 1:
-            with ProcessPoolExecutor(workers) as pool:
-                for row in pool.map(_row, tasks, chunksize=4):
-                    rows.append(row)
-                    bar.update()
-        else:
-            for task in tasks:
-                rows.append(_row(task))
-                bar.update()
-    return Table(rows, columns)
+    table = [[None] * len(method_list) for _ in pair_list]
+    work = _fill_from(table, pair_list, method_list, _reusable(resume, columns))
+    done = [row for pair_rows in table for row in pair_rows if row is not None]
+
+    pools = []  # the process pools this call made (a broken one is replaced)
+
+    def new_pool():
+        pools.append(ProcessPoolExecutor(workers))
+        return pools[-1]
+
+    renew = None
+    if executor is None and workers and workers > 1:
+        executor, renew = new_pool(), new_pool
+    if executor is None:
+        chunks = plan_chunks(work, method_list, frames, groups, chunk_size or 1)
+    else:
+        chunks = plan_chunks(work, method_list, frames, groups, chunk_size, slots_of(executor))
+    with ExitStack() as stack:
+        stack.callback(lambda: [pool.shutdown(cancel_futures=True) for pool in pools])
+        bar = stack.enter_context(Progress(len(pair_list) * len(method_list), "comparing",
+                                           progress))
+        writer = (stack.enter_context(CheckpointWriter(checkpoint, columns, done))
+                  if checkpoint is not None else None)
+        bar.update(len(done))
+        for batch in stream_rows(chunks, executor, renew=renew, retries=retries):
+            for (i, k), row in batch:
+                table[i][k] = row
+            if writer is not None:
+                writer.write(row for _, row in batch)
+            bar.update(len(batch))
+    return Table([row for pair_rows in table for row in pair_rows], columns)
+
+
+def _check_scheduling(workers, executor, chunk_size, retries):
+    if workers is not None and executor is not None:
+        raise InvalidOptionError("workers: not with executor (the executor has its own "
+                                 "workers); give one of them")
+    for name, value, low in (("workers", workers, 1), ("chunk_size", chunk_size, 1),
+                             ("retries", retries, 0)):
+        if value is None and name != "retries":
+            continue
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
+            raise InvalidOptionError(f"{name}: expected a whole number >= {low}, got {value!r}")
+
+
+def _reusable(resume, columns) -> dict:
+    """``{(pair, method): deque of rows}`` that a resumed study keeps."""
+    if resume is None:
+        return {}
+    if isinstance(resume, Table):
+        have, rows = resume.columns, resume.rows
+    else:
+        have, rows = read_rows(resume)
+    if not set(columns) <= set(have):  # the earlier run measured other metrics
+        return {}
+    kept = defaultdict(deque)
+    for row in rows:
+        if isinstance(row.get("status"), str) and is_final(row["status"]):
+            kept[(row["pair"], row["method"])].append({c: row.get(c) for c in columns})
+    return kept
+
+
+def _fill_from(table, pair_list, method_list, kept) -> list:
+    """Put the kept rows into ``table``; the work left: ``(i, name, source, target, ks)``."""
+    labels = [label_of(m, o) for m, o in method_list]
+    work = []
+    for i, (name, source, target) in enumerate(pair_list):
+        todo = []
+        for k, label in enumerate(labels):
+            reused = kept.get((name, label))
+            if reused:  # pairs named alike take the earlier rows in turn
+                table[i][k] = reused.popleft()
+            else:
+                todo.append(k)
+        if todo:
+            work.append((i, name, source, target, tuple(todo)))
+    return work

@@ -364,17 +364,16 @@ def test_linear_morphs_shapes_with_holes_end_to_end(tmp_path):
     assert (tmp_path / "m.png").stat().st_size > 0
 
 
-@pytest.mark.parametrize("method, who", [(None, "core-increment"), ("projection", "core-increment"),
-                                         ("sederberg", "the sederberg baseline")])
-def test_other_methods_refuse_holes_in_one_line_with_the_way_out(tmp_path, method, who):
+@pytest.mark.parametrize("method", [None, "projection", "geodesic"])
+def test_core_increment_morphs_shapes_with_holes_end_to_end(tmp_path, method):
     extra = [] if method is None else ["--method", method]
     res = run("morph", DATA / "glyph-o.svg", DATA / "glyph-b.svg", "-o", tmp_path / "m.svg",
-              *extra)
-    assert res.returncode == 1 and len(res.stderr.strip().splitlines()) == 1
-    assert res.stderr == (f"growmorph: error: {DATA / 'glyph-o.svg'} draws 1 piece with 1 hole; "
-                          f"{who} takes simple shapes only for now (one outline, no holes): "
-                          "--method linear morphs shapes with holes and several pieces\n")
-    assert not (tmp_path / "m.svg").exists()
+              "--json", tmp_path / "m.json", "--frames", "5", *extra)
+    assert res.returncode == 0, res.stderr
+    data = json.loads((tmp_path / "m.json").read_text())
+    assert len(data["rings"]) == 3  # the o's ring and hole, the B's second hole is born
+    svg = (tmp_path / "m.svg").read_text()
+    assert svg.count("<path") == 1 and 'fill-rule="evenodd"' in svg
 
 
 def test_hash_index_and_subpath_select_simple_outlines(tmp_path):
@@ -383,8 +382,11 @@ def test_hash_index_and_subpath_select_simple_outlines(tmp_path):
     res = run("morph", f"{styled}#1", f"{styled}#solid", "--json", tmp_path / "a.json",
               "--align", "centre")
     assert res.returncode == 0, res.stderr
+    # #0 keeps its hole; the two do not overlap, so the ring with its hole shrinks away
+    # and the square grows: three rings in the morph
     res = run("morph", f"{styled}#0", f"{styled}#1", "--json", tmp_path / "b.json")
-    assert res.returncode == 1 and "draws 1 piece with 1 hole" in res.stderr
+    assert res.returncode == 0, res.stderr
+    assert len(json.loads((tmp_path / "b.json").read_text())["rings"]) == 3
     # --source-subpath keeps working: one subpath's outline, so core-increment takes it
     res = run("morph", f"{styled}#ring", f"{styled}#solid", "--source-subpath", "0",
               "--json", tmp_path / "c.json", "--align", "centre")
