@@ -33,7 +33,9 @@ def morph(source, target, method: str = DEFAULT_METHOD, **options) -> Morph:
 
     Parameters
     ----------
-    source, target : (N, 2) array-like or shapely.geometry.Polygon
+    source, target : (N, 2) array-like, shapely Polygon (holes allowed) or MultiPolygon
+        Shapes with holes or several pieces give a morph of several rings
+        (``m.rings``, ``m.geometry(t)``).
     method : str
         One of :data:`METHODS`: the core-increment growing methods
         ``'perimeter'``, ``'half-line'``, ``'projection'``, ``'geodesic'``

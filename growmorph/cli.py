@@ -35,17 +35,13 @@ from .errors import (
     GrowmorphError,
     InvalidOptionError,
     NoOverlapError,
-    UnsupportedShapeError,
     WriteError,
 )
 from .geometry import signed_area
 from .io.atomic import check_target, is_stdout, write_text
 from .io.svg_in import list_shapes, parse_source, read_input, read_shape
-from .shapes import describe, is_simple
+from .shapes import describe
 from .tolerance import MAX_CHORD, TINY, tol
-
-#: Methods that morph shapes with holes and several pieces.
-RING_METHODS = ("linear", "perimeter", "half-line", "projection", "geodesic", "auto")
 
 __all__ = ["main"]
 
@@ -220,15 +216,6 @@ def cmd_morph(args):
                                  f"({', '.join(opt.growth_methods())})")
     source = _read(args.source, args.source_subpath, args.tolerance)
     target = _read(args.target, args.target_subpath, args.tolerance)
-    if args.method not in RING_METHODS:
-        for spec, shape in ((args.source, source), (args.target, target)):
-            if not is_simple(shape):
-                what = ("core-increment" if args.method in opt.growth_methods()
-                        else f"the {args.method} baseline")
-                raise UnsupportedShapeError(
-                    f"{spec} draws {describe(shape)}; {what} takes simple shapes only for now "
-                    "(one outline, no holes): --method linear morphs shapes with holes and "
-                    "several pieces")
     target = align(source, target, args.align)
     try:
         m = morph(source, target, **_morph_options(args))

@@ -79,9 +79,9 @@ def as_ring(shape, name: str = "shape") -> np.ndarray:
                  else len(shape.interiors) if isinstance(shape, Polygon) else 0)
         if isinstance(shape, MultiPolygon) or holes:
             raise UnsupportedShapeError(
-                f"{name}: the shape has {pieces} piece(s) and {holes} hole(s); this method "
-                "takes simple shapes only for now (one outline, no holes): "
-                "method='linear' morphs shapes with holes and several pieces"
+                f"{name}: the shape has {pieces} piece(s) and {holes} hole(s), and this takes "
+                "one outline; growmorph.morph takes shapes with holes and several pieces "
+                "with every method (growmorph.shapes.as_polygons gives their rings)"
             )
         if not isinstance(shape, Polygon):
             raise InvalidShapeError(

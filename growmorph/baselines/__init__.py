@@ -4,6 +4,11 @@
 - :func:`merging`: 2D merging of unit-circle parametrisations (Gomes et al.);
 - :func:`sederberg`: physically based correspondence (Sederberg & Greenwood 1992);
 - :func:`edge_angle`: intrinsic interpolation of edge lengths and angles (Sederberg et al. 1993).
+
+Each takes shapes with holes and several pieces too: the rings are paired
+first (exteriors with exteriors, holes with holes, by an assignment on
+position and size), each pair is morphed by the method, and a ring without
+a partner shrinks to, or grows from, a point (:mod:`growmorph.baselines.rings`).
 """
 
 from ._edge_angle import EdgeAngleMorph, edge_angle

@@ -1,15 +1,19 @@
 """Intrinsic shape blending (Sederberg, Gao, Wang, Mu 1993): edge lengths and angles."""
 
 import inspect
+from functools import partial
 
 import numpy as np
 
 from ..errors import InvalidOptionError, check_choice
 from ..geometry import as_ring
 from ..morphs import Morph
+from ..shapes import as_polygons, is_simple
 from ..tolerance import TINY, tol
-from ._merging import merging
-from ._sederberg import correspondence
+from ._common import straight_morph
+from ._merging import merged_rings, merging
+from ._sederberg import correspondence, least_work_rings
+from .rings import StackedMorph, correspond_rings
 
 __all__ = ["CORRESPONDENCES", "EdgeAngleMorph", "edge_angle"]
 
@@ -114,26 +118,47 @@ def edge_angle(source, target, method: str = "edge-angle", correspondence_method
                **options):
     """Sederberg et al.'s intrinsic blend, on a correspondence from another method.
 
+    Shapes with holes or several pieces: the rings are paired as for
+    :func:`growmorph.baselines.linear` (:mod:`growmorph.baselines.rings`)
+    and each pair is corresponded by ``correspondence_method`` (a hole
+    reversed to counter-clockwise and back) and blended on its own, as one
+    ring: its edge lengths and turning angles are interpolated and its
+    vertex centroid moves straight. A ring without a partner has no angles
+    at the other end to blend to, so it shrinks to (or grows from) its
+    point along straight paths, which is what the blend of its own angles
+    with lengths going to zero would give. Rings are placed independently:
+    nothing keeps a blended hole inside its blended exterior, so such a
+    morph may cross where straight paths would not (check frames with
+    :func:`growmorph.baselines.rings.first_invalid_time`).
+
     Parameters
     ----------
+    source, target : (N, 2) array-like, shapely.geometry.Polygon or MultiPolygon
     correspondence_method : {'sederberg', 'merging'}
         Which method pairs the vertices; ``options`` go to it (``ks``, ``kb``
         ... for sederberg, ``parametrisation`` for merging).
 
     Returns
     -------
-    EdgeAngleMorph
+    EdgeAngleMorph or StackedMorph
+        One ring: an :class:`EdgeAngleMorph`. Several rings: a
+        :class:`growmorph.baselines.rings.StackedMorph` whose ``parts`` are
+        one morph per ring (an :class:`EdgeAngleMorph` per pair, straight
+        paths for a ring without a partner), with ``meta["ring_pairs"]`` as
+        for :func:`growmorph.baselines.linear`.
     """
     check_choice("correspondence_method", correspondence_method, CORRESPONDENCES)
-    a = as_ring(source, "source")
-    b = as_ring(target, "target")
     pairing = correspondence if correspondence_method == "sederberg" else merging
     try:  # the options go to the pairing method: check them the same way as for it
-        inspect.signature(pairing).bind(a, b, **options)
+        inspect.signature(pairing).bind(source, target, **options)
     except TypeError as err:
         raise InvalidOptionError(
             f"method 'edge-angle' with correspondence_method={correspondence_method!r}: {err}"
         ) from err
+    if not (is_simple(source) and is_simple(target)):
+        return _edge_angle_rings(source, target, method, correspondence_method, options)
+    a = as_ring(source, "source")
+    b = as_ring(target, "target")
     if correspondence_method == "sederberg":
         i, j, work = correspondence(a, b, **options)
         start, end = a[i], b[j]
@@ -143,3 +168,20 @@ def edge_angle(source, target, method: str = "edge-angle", correspondence_method
         start, end = base.paths.start(), base.paths.end()
         meta = {"correspondence": "merging", **base.meta}
     return EdgeAngleMorph(a, b, start, end, method, meta)
+
+
+def _edge_angle_rings(source, target, method, correspondence_method, options):
+    pairing = least_work_rings if correspondence_method == "sederberg" else merged_rings
+    rings = correspond_rings(as_polygons(source, "source"), as_polygons(target, "target"),
+                             partial(pairing, **options))
+    parts = []
+    for pair, start, end, about in zip(rings.pairs, rings.starts, rings.ends, rings.about):
+        if pair.source is not None and pair.target is not None:
+            parts.append(EdgeAngleMorph(pair.source, pair.target, start, end, method,
+                                        dict(about)))
+        else:  # a collapsed end has no angles: straight paths to (from) the point
+            parts.append(straight_morph(start if pair.source is not None else end,
+                                        end if pair.source is not None else start,
+                                        start, end, method, about))
+    return StackedMorph(rings.source, rings.target, parts, method,
+                        rings.meta(correspondence=correspondence_method))

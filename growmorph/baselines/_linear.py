@@ -4,11 +4,9 @@ import numpy as np
 from shapely.geometry import MultiPolygon
 
 from ..geometry import as_ring, subdivide_to
-from ..morphs import PathMorph
-from ..paths import VertexPaths
 from ..shapes import as_polygons, is_simple
 from ._common import best_shift, straight_morph
-from .rings import pair_rings
+from .rings import correspond_rings, straight_rings_morph
 
 __all__ = ["linear"]
 
@@ -71,37 +69,9 @@ def _one(shape):
     return shape.geoms[0] if isinstance(shape, MultiPolygon) else shape
 
 
-def _stack(rings):
-    rings = [np.asarray(r, dtype=np.float64) for r in rings]
-    stops = np.cumsum([len(r) for r in rings]).tolist()
-    return np.concatenate(rings), tuple(zip([0] + stops[:-1], stops))
-
-
 def _linear_rings(source, target, method):
-    src_rings = [r for p in source for r in (p.exterior, *p.holes)]
-    tgt_rings = [r for p in target for r in (p.exterior, *p.holes)]
-    src_index = {id(r): k for k, r in enumerate(src_rings)}
-    tgt_index = {id(r): k for k, r in enumerate(tgt_rings)}
-    starts, ends, about = [], [], []
-    for pair in pair_rings(source, target):
-        if pair.source is not None and pair.target is not None:
-            p, q, shift = _corresponding(pair.source, pair.target)
-        elif pair.source is not None:
-            p, q, shift = pair.source, np.repeat(pair.point[None], len(pair.source), 0), None
-        else:
-            q, p, shift = pair.target, np.repeat(pair.point[None], len(pair.target), 0), None
-        starts.append(p)
-        ends.append(q)
-        about.append({"kind": pair.kind,
-                      "source": None if pair.source is None else src_index[id(pair.source)],
-                      "target": None if pair.target is None else tgt_index[id(pair.target)],
-                      "shift": shift,
-                      "point": None if pair.point is None else pair.point.tolist()})
-    start, rings = _stack(starts)
-    end, _ = _stack(ends)
-    a, a_rings = _stack(src_rings)
-    b, b_rings = _stack(tgt_rings)
-    paths = VertexPaths(np.tile([0.0, 1.0], (len(start), 1)), np.stack([start, end], axis=1))
-    meta = {"vertices": len(start), "ring_pairs": about,
-            "source_rings": a_rings, "target_rings": b_rings}
-    return PathMorph(a, b, paths, method, "linear", meta, rings=rings)
+    def pair(a, b):
+        p, q, shift = _corresponding(a, b)
+        return p, q, {"shift": shift}
+
+    return straight_rings_morph(correspond_rings(source, target, pair, ccw=False), method)

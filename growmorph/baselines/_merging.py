@@ -1,15 +1,19 @@
 """2D merging (thesis 3.6, after Gomes et al. 1999)."""
 
+from functools import partial
+
 import numpy as np
 import shapely
 from shapely.geometry import Polygon, box
 
 from ..errors import UnsupportedShapeError, check_choice
 from ..geometry import arc_parameters, as_ring
+from ..shapes import as_polygons, is_simple
 from ..tolerance import tol
 from ._common import straight_morph
+from .rings import correspond_rings, straight_rings_morph
 
-__all__ = ["PARAMETRISATIONS", "merging", "star_point"]
+__all__ = ["PARAMETRISATIONS", "merged_rings", "merging", "star_point"]
 
 PARAMETRISATIONS = ("arc", "angle")
 
@@ -78,6 +82,27 @@ def _best_offset(a, ua, b, ub, samples: int = 128):
     return float(ub[int(np.argmin(cost))])
 
 
+def merged_rings(a, b, parametrisation: str = "arc", align: bool = True):
+    """Two counter-clockwise rings on the unit circle, each with the other's vertices.
+
+    Returns
+    -------
+    p, q : (K, 2) float64
+        Corresponding vertices of ``a`` and ``b``.
+    info : dict
+        ``parametrisation``, ``offset`` (of ``b``'s parameters) and ``vertices``.
+    """
+    ua = _parameters(a, parametrisation, "source")
+    ub = _parameters(b, parametrisation, "target")
+    offset = 0.0
+    if parametrisation == "arc" and align:
+        offset = _best_offset(a, ua, b, ub)
+    ub = (ub - offset) % 1.0
+    u = np.unique(np.concatenate([ua, _snap(ub, ua)]))
+    info = {"parametrisation": parametrisation, "offset": offset, "vertices": len(u)}
+    return _at(a, ua, u), _at(b, ub, u), info
+
+
 def merging(source, target, method: str = "merging", parametrisation: str = "arc",
             align: bool = True):
     """2D merging: both outlines on the unit circle, each gets the other's vertices.
@@ -89,31 +114,47 @@ def merging(source, target, method: str = "merging", parametrisation: str = "arc
     all merged parameters (so each keeps its own vertices and gains the
     other's), and corresponding vertices move on straight lines.
 
+    Shapes with holes or several pieces: the rings are paired as for
+    :func:`growmorph.baselines.linear` (:mod:`growmorph.baselines.rings`:
+    pieces with pieces, holes with holes of paired pieces, by an assignment
+    on position and size; an unpaired ring shrinks to, or grows from, a
+    point). Each pair is merged as above; a hole is parametrised
+    counter-clockwise (reversed) and reversed back, so it stays clockwise,
+    and with ``'angle'`` every ring, hole or not, must be star-shaped about
+    its own star point.
+
     Parameters
     ----------
+    source, target : (N, 2) array-like, shapely.geometry.Polygon or MultiPolygon
     parametrisation : {'arc', 'angle'}
     align : bool
         With ``'arc'``: start the target at its vertex that makes the two
         parametrised outlines closest (least squares over 128 samples, with
         the source moved onto the target's vertex centroid);
         otherwise both start at their first vertex (lowest x). With
-        ``'angle'`` the start is angle 0 for both.
+        ``'angle'`` the start is angle 0 for both. For several rings, per
+        pair of rings.
+
+    Returns
+    -------
+    PathMorph
+        ``meta`` has ``parametrisation``, ``offset`` and ``vertices``; for
+        several rings ``meta["ring_pairs"]`` has them per pair (as for
+        :func:`growmorph.baselines.linear`).
 
     Raises
     ------
     UnsupportedShapeError
-        ``'angle'`` with a ring that is not star-shaped.
+        ``'angle'`` with a ring that is not star-shaped (for several rings
+        the message names the pair).
     """
     check_choice("parametrisation", parametrisation, PARAMETRISATIONS)
+    if not (is_simple(source) and is_simple(target)):
+        return straight_rings_morph(
+            correspond_rings(as_polygons(source, "source"), as_polygons(target, "target"),
+                             partial(merged_rings, parametrisation=parametrisation, align=align)),
+            method, {"parametrisation": parametrisation})
     a = as_ring(source, "source")
     b = as_ring(target, "target")
-    ua = _parameters(a, parametrisation, "source")
-    ub = _parameters(b, parametrisation, "target")
-    offset = 0.0
-    if parametrisation == "arc" and align:
-        offset = _best_offset(a, ua, b, ub)
-    ub = (ub - offset) % 1.0
-    u = np.unique(np.concatenate([ua, _snap(ub, ua)]))
-    p, q = _at(a, ua, u), _at(b, ub, u)
-    meta = {"parametrisation": parametrisation, "offset": offset, "vertices": len(u)}
+    p, q, meta = merged_rings(a, b, parametrisation, align)
     return straight_morph(a, b, p, q, method, meta)

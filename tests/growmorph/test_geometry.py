@@ -86,7 +86,7 @@ def test_holes_and_pieces_are_unsupported_with_the_way_out():
     from shapely.geometry import MultiPolygon
 
     two = MultiPolygon([Polygon(square()), Polygon(square(5, 5))])
-    with pytest.raises(UnsupportedShapeError, match=r"2 piece\(s\) and 0 hole.*method='linear'"):
+    with pytest.raises(UnsupportedShapeError, match=r"2 piece\(s\) and 0 hole.*growmorph.morph"):
         as_ring(two, "source")
 
 
@@ -136,3 +136,148 @@ def test_as_ring_normalises_without_touching_the_input():
     assert len(out) == 4 and signed_area(out) > 0
     dup = np.array([[0, 0], [1, 0], [1, 0], [1, 1]], float)  # a repeated vertex
     assert len(as_ring(dup)) == 3
+
+
+# -- known answers, one function at a time -------------------------------------------------
+
+def test_signed_area_known_values():
+    assert signed_area(square()) == 4.0
+    assert signed_area(square()[::-1]) == -4.0
+    assert signed_area([[0, 0], [3, 0], [0, 1]]) == 1.5
+    # not centred at the origin: every term of the shoelace matters
+    assert signed_area(square(5, -7, 3)) == 9.0
+    assert signed_area([[1, 1], [4, 1], [4, 2], [2, 2], [2, 5], [1, 5]]) == 3 + 3
+
+
+def test_ring_polygon_is_the_ring():
+    from growmorph.geometry import ring_polygon
+
+    poly = ring_polygon([[0, 0], [2, 0], [0, 2]])
+    assert poly.area == 2.0
+    np.testing.assert_array_equal(np.asarray(poly.exterior.coords)[:-1], [[0, 0], [2, 0], [0, 2]])
+
+
+@pytest.mark.parametrize("bad, match", [
+    (Polygon(), r"^source: the polygon is empty$"),
+    (__import__("shapely").LineString([(0, 0), (1, 1)]),
+     r"^source: expected a Polygon or an \(N, 2\) array, got a LineString$"),
+    (Polygon(square(s=4), [square(1, 1, 1)[::-1]]),
+     r"^source: the shape has 1 piece\(s\) and 1 hole\(s\), and this takes one outline; "
+     r"growmorph.morph takes shapes with holes and several pieces with every method "
+     r"\(growmorph.shapes.as_polygons gives their rings\)$"),
+    ([[1, 1], [1, 1], [1, 1]], r"^source: a polygon needs at least 3 distinct vertices, "
+                               r"1 provided$"),
+    ([[0, 0], [1, 0], [2, 0], [3, 0]], r"^source: the polygon has zero area \(all vertices on "
+                                       r"a line\)$"),
+    ([[0, 0], [2, 2], [2, 0], [0, 2]], r"^source: the outline is not simple "
+                                       r"\(Self-intersection\[1 1\]\); remove the "
+                                       r"self-intersection or loop$"),
+    (object(), r"^source: expected an \(N, 2\) array of numbers, got object$"),
+])
+def test_as_ring_messages_word_for_word(bad, match):
+    with pytest.raises((InvalidShapeError, UnsupportedShapeError), match=match):
+        as_ring(bad, "source")
+
+
+def test_as_ring_of_a_multipolygon_counts_pieces_and_holes():
+    from shapely.geometry import MultiPolygon
+
+    holed = Polygon(square(s=4), [square(1, 1, 1)[::-1]])
+    two = MultiPolygon([holed, Polygon(square(10, 10))])
+    with pytest.raises(UnsupportedShapeError, match=r"^s: the shape has 2 piece\(s\) and "
+                                                    r"1 hole\(s\)"):
+        as_ring(two, "s")
+
+
+def test_as_ring_drops_only_repeats():
+    # a closing vertex, a repeat in the middle and a repeat of the first: the
+    # copies at the start go, the last (closing) one stays
+    ring = as_ring([[0, 0], [0, 0], [2, 0], [2, 0], [2, 2], [0, 2], [0, 0]])
+    np.testing.assert_array_equal(ring, [[2, 0], [2, 2], [0, 2], [0, 0]])
+    np.testing.assert_array_equal(as_ring([[0, 0], [2, 0], [2, 0], [2, 2], [0, 2]]), square())
+    # counter-clockwise input is kept as it is, in its order
+    np.testing.assert_array_equal(as_ring(square(1, 1)), square(1, 1))
+    # clockwise input is reversed
+    np.testing.assert_array_equal(as_ring(square()[::-1]), square()[::-1][::-1])
+
+
+def test_as_ring_keeps_thin_but_real_shapes_and_rejects_flat_ones():
+    # far from the origin and thin: not on a line
+    thin = np.array([[1e3, 1e3], [1e3 + 1, 1e3], [1e3 + 1, 1e3 + 1e-4], [1e3, 1e3 + 1e-4]])
+    assert len(as_ring(thin)) == 4
+    # on a line up to rounding
+    flat = np.array([[0, 0], [1, 1e-17], [2, 0], [1, -1e-17]])
+    with pytest.raises(InvalidShapeError, match="all vertices on a line"):
+        as_ring(flat)
+
+
+def test_resample_known_answer():
+    out = resample(square(s=3.0), 1.0)  # every side in 3 pieces of length 1
+    np.testing.assert_allclose(out, [[0, 0], [1, 0], [2, 0], [3, 0], [3, 1], [3, 2], [3, 3],
+                                     [2, 3], [1, 3], [0, 3], [0, 2], [0, 1]], atol=1e-15)
+    # 3 / 0.7 -> 5 pieces of 0.6 per side; a short edge is left alone
+    out = resample([[0, 0], [3, 0], [3, 0.5]], 0.7)
+    np.testing.assert_allclose(out[:6, 0], [0, 0.6, 1.2, 1.8, 2.4, 3.0])
+    assert len(out) == 5 + 1 + 5  # the hypotenuse (3.04) is cut in 5 too
+
+
+@pytest.mark.parametrize("bad", [0.0, -1.0, float("nan"), float("inf")])
+def test_resample_refuses_bad_lengths(bad):
+    from growmorph import InvalidOptionError
+
+    with pytest.raises(InvalidOptionError,
+                       match=r"^resample: expected an edge length > 0, got "):
+        resample(square(), bad)
+
+
+def test_a_pentagram_crosses_itself_five_times():
+    a = np.pi / 2 + np.arange(5) * 4 * np.pi / 5  # every second corner of a pentagon
+    star5 = np.column_stack([np.cos(a), np.sin(a)])
+    assert proper_crossings(star5) == 5
+    assert proper_crossings(star5 + [100.0, -50.0]) == 5
+    assert proper_crossings(star5[:3]) == 0  # a triangle never crosses
+    frames = np.stack([star5, star5, square()[[0, 1, 2, 3, 0]][:5], star5])
+    np.testing.assert_array_equal(crossing_frames(frames), [0, 5, 0, 0])
+    np.testing.assert_array_equal(crossing_frames(frames, inner_only=False), [5, 5, 0, 5])
+
+
+def test_crossings_of_small_stacks():
+    tri = np.array([[0, 0], [1, 0], [0, 1]], float)
+    np.testing.assert_array_equal(crossing_frames(np.stack([tri] * 3)), [0, 0, 0])
+    eight = np.array([[0, 0], [2, 2], [2, 0], [0, 2]], float)
+    np.testing.assert_array_equal(crossing_frames(np.stack([eight] * 2)), [0, 0])
+    np.testing.assert_array_equal(crossing_frames(np.stack([eight] * 2), inner_only=False),
+                                  [1, 1])
+
+
+def test_crossing_needs_both_edges_to_straddle_each_other():
+    # edge 2-3 ends exactly on edge 0-1's line beyond it: a T, not a crossing
+    t_shape = [[0, 0], [4, 0], [4, 1], [2, 0.0], [2, 3], [0, 3]]
+    assert proper_crossings(t_shape) == 0
+    # a vertex a hair past an edge, by more than the collinear tolerance
+    past = [[0, 0], [4, 0], [4, 1], [2, -1e-6], [2, 3], [0, 3]]
+    assert proper_crossings(past) == 2
+    # within the tolerance relative to the given scale it is collinear
+    assert proper_crossings(past, scale=1e4) == 0
+
+
+def test_subdivide_to_splits_the_longest_edges_first():
+    from growmorph.geometry import subdivide_to
+
+    rect = np.array([[0, 0], [4, 0], [4, 1], [0, 1]], float)
+    np.testing.assert_allclose(subdivide_to(rect, 6),
+                               [[0, 0], [2, 0], [4, 0], [4, 1], [2, 1], [0, 1]])
+    # 4 / 3 > 1: the long edges take three pieces each before a short one splits
+    np.testing.assert_allclose(subdivide_to(rect, 8)[:4], [[0, 0], [4 / 3, 0], [8 / 3, 0],
+                                                          [4, 0]])
+    out = subdivide_to(rect, 3)
+    np.testing.assert_array_equal(out, rect)
+    assert out is not rect
+
+
+def test_arc_parameters_known_answer():
+    from growmorph.geometry import arc_parameters
+
+    np.testing.assert_allclose(arc_parameters(square()), [0, 0.25, 0.5, 0.75])
+    np.testing.assert_allclose(arc_parameters([[0, 0], [4, 0], [4, 1], [0, 1]]),
+                               [0, 0.4, 0.5, 0.9])

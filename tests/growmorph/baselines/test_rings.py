@@ -70,11 +70,18 @@ def test_contract_on_shapes_with_holes(pair):
             assert area >= -1e-12 if kind == "exterior" else area <= 1e-12, (t, kind)
 
 
-def test_multi_ring_morphs_do_not_claim_a_certificate():
+def test_multi_ring_morphs_are_certified_like_one_ring():
+    from growmorph.baselines.rings import first_invalid_time
+
     m = growmorph.morph(glyph("o"), glyph("B"), method="linear")
     assert len(m.rings) == 3
-    assert m.meta.get("certified") is None and m.meta["validity"] is None
-    assert "one ring" in m.meta["certified_note"]
+    sampled = first_invalid_time(m, 201)
+    assert sampled is not None
+    # the certificate finds the first crossing no later than the frames show it
+    assert m.meta["certified"] is False
+    assert sampled - 1 / 200 <= m.meta["first_invalid_t"] <= sampled + 1e-12
+    moved = growmorph.morph(glyph("o"), glyph("o", x=3.0), method="linear")
+    assert len(moved.rings) == 2 and moved.meta["certified"] is True
 
 
 def test_pieces_pair_by_position_and_holes_with_holes():
