@@ -274,13 +274,22 @@ class _Source:
 class _Field:
     """Geodesic distance to C0 inside P, with the shortest paths."""
 
-    def __init__(self, region: _Region, source: _Source, nodes):
+    def __init__(self, region: _Region, source: _Source, nodes, points=None, wedges=None):
+        """``points`` (with their ``wedges``): points whose straight distances to C0
+        are wanted next, computed together with the nodes' (one pass instead of two)."""
         self.region, self.source = region, source
         self.nodes = nodes  # region vertex indices of the reflex vertices
         pts = region.v[nodes]
         wn = (region.wedge_out[nodes], region.wedge_in[nodes])
-        d0, self.node_foot, self.node_sigma = source.direct(pts, wn)
         r = len(nodes)
+        if points is None:
+            d0, self.node_foot, self.node_sigma = source.direct(pts, wn)
+            self.direct_points = None
+        else:
+            both = source.direct(np.vstack([pts, points]),
+                                 (np.vstack([wn[0], wedges[0]]), np.vstack([wn[1], wedges[1]])))
+            d0, self.node_foot, self.node_sigma = (b[:r] for b in both)
+            self.direct_points = tuple(b[r:] for b in both)
         w = np.full((r, r), np.inf)  # visible node pairs: their distance
         if r > 1:
             i, j = np.triu_indices(r, 1)
@@ -300,9 +309,12 @@ class _Field:
         self.root = root
         self._chains = {}
 
-    def query(self, x, wx):
-        """(dist, via, foot, sigma) of points ``x``; ``via`` is the last reflex node or -1."""
-        dist, foot, sigma = self.source.direct(x, wx)
+    def query(self, x, wx, direct=None):
+        """(dist, via, foot, sigma) of points ``x``; ``via`` is the last reflex node or -1.
+
+        ``direct``: their straight (dist, foot, sigma), if known already.
+        """
+        dist, foot, sigma = self.source.direct(x, wx) if direct is None else direct
         via = np.full(len(x), -1)
         r = len(self.nodes)
         if r:
@@ -463,8 +475,6 @@ def geodesic(c1, c0, closed: bool = False, spacing: float | None = None,
     on_c0[c0_idx] = True
     nodes = region.reflex()
     nodes = nodes[~on_c0[nodes]]
-    field = _Field(region, source, nodes)
-
     if closed:
         chain = np.vstack([outer, outer[:1]])
     else:
@@ -473,7 +483,8 @@ def geodesic(c1, c0, closed: bool = False, spacing: float | None = None,
     moving = dense[:-1] if closed else dense[1:-1]
     agrees = _chain_agrees(region, dense)
     wx = _chain_wedges(region, dense, closed, agrees)
-    dist, via, foot, sigma = field.query(moving, wx)
+    field = _Field(region, source, nodes, moving, wx)
+    dist, via, foot, sigma = field.query(moving, wx, field.direct_points)
     lost = ~np.isfinite(dist)
     if lost.any():  # no C0 point visible (rounding at a degenerate contact): the nearest one
         d2 = (moving[lost][:, None] - source.pts[None]) ** 2
