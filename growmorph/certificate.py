@@ -28,6 +28,24 @@ over an interval; the certificate samples the second kind on a grid of
 ``frames`` times (201 by default, the quality standard's) and reports the
 first invalid one. So ``first_invalid_t`` is exact for crossings and
 ``1 / (frames - 1)``-accurate for touching and spikes.
+
+Several rings (``morph.rings``) are one set of edges for the exact search:
+non-adjacent edges within a ring and every pair across rings. A ring
+collapsed to a point or a segment (a hole being born or closing,
+:func:`growmorph.morphs.open_ring`) is absent: a crossing it takes part in
+does not count, and the sampled frames drop it. Once open it must be
+simple and clear of the others; a crossing it already has when it opens is
+seen by the sampled frames, not by the exact search.
+
+Where the time goes (cProfile, geodesic and auto morphs of 400-550
+vertices of the dev corpus, about 35 ms each before this was measured):
+the exact search about 55 % (some 20 000 box pairs and 6 000 quadratic
+roots per morph, most of them between vertices that are stacked or born at
+one point, which are contacts but no crossings), the sampled frames about
+30 % (evaluating 199 frames, dropping repeats, GEOS ``is_valid``: each a
+third), the endpoint overlay (``symmetric_difference``) about 10 %. The
+endpoints are now recognised without an overlay when the frame runs along
+the input (:func:`_traces`); the rest is still there.
 """
 
 from typing import NamedTuple
@@ -149,12 +167,25 @@ def _simplified(vp):
                        np.take_along_axis(vp.points, idx[..., None], axis=1), counts)
 
 
+def _ring_neighbours(rings, m):
+    """(M,) next and previous vertex of every vertex along its own ring."""
+    nxt = np.arange(1, m + 1)
+    prv = np.arange(-1, m - 1)
+    for lo, hi in rings:
+        nxt[hi - 1] = lo
+        prv[lo] = hi - 1
+    return nxt, prv
+
+
 def first_crossing_time(morph, eps: float | None = None):
     """The exact first time a vertex passes through a non-adjacent edge, or None.
 
     See the module notes. Touching, or a vertex sliding along an edge's line
     (growth methods move stacked vertices along core arcs), is not a
-    crossing.
+    crossing. With several rings (``morph.rings``) the edges are those of
+    every ring, non-adjacent within a ring and all pairs across rings; a
+    crossing in which a collapsed ring (:func:`growmorph.morphs.open_ring`)
+    takes part does not count, since that ring is absent from the frame.
 
     Parameters
     ----------
@@ -179,11 +210,12 @@ def first_crossing_time(morph, eps: float | None = None):
     """
     vp = _simplified(morph.paths)
     m = len(vp)
-    if m < 4:
+    rings = morph.rings
+    if m < 4 and len(rings) == 1:
         return None
     scale = scale_of(vp.points.reshape(-1, 2))
     eps = tol.collinear * scale if eps is None else eps
-    nxt = (np.arange(m) + 1) % m
+    nxt, prv = _ring_neighbours(rings, m)
     # pieces of vertex motion and of edge motion, with their swept boxes; cut
     # into time slabs laid side by side in x, so that long motions give small
     # boxes and boxes of different slabs never meet
@@ -254,10 +286,28 @@ def first_crossing_time(morph, eps: float | None = None):
     nxt_t = np.where(same_next, np.concatenate([t[1:], [1.0]]), 1.0)
     after = np.minimum(t + np.minimum(0.5 * (nxt_t - t), 1e-6), 1.0)
     after = np.where(after <= t, np.minimum(t + 1e-9, 1.0), after)
-    crossing = _crosses_after(vp, cv, ce, after, nxt, eps, scale)
+    crossing = _crosses_after(vp, cv, ce, after, nxt, prv, eps, scale)
+    if len(rings) > 1 and crossing.any():
+        crossing[crossing] = _rings_open(morph, cv[crossing], ce[crossing], after[crossing])
     if not crossing.any():
         return None
     return float(t[crossing].min())
+
+
+def _rings_open(morph, v, e, ts):
+    """Whether the rings of vertex ``v`` and of edge ``e`` are both open at ``ts``."""
+    from .morphs import open_ring
+
+    ring_of = np.repeat(np.arange(len(morph.rings)), [hi - lo for lo, hi in morph.rings])
+    times, which = np.unique(ts, return_inverse=True)
+    frames = morph.paths.evaluate(times)
+    out = np.ones(len(v), bool)
+    for k, (i, j) in enumerate(zip(ring_of[v], ring_of[e])):
+        frame = frames[which[k]]
+        for r in {int(i), int(j)}:
+            lo, hi = morph.rings[r]
+            out[k] &= open_ring(frame[lo:hi]) is not None
+    return out
 
 
 def _contact_roots(q0, q1, a0, a1, b0, b1, eps, scale):
@@ -292,10 +342,9 @@ def _contact_roots(q0, q1, a0, a1, b0, b1, eps, scale):
     return out, oks
 
 
-def _crosses_after(vp, v, e, ts, nxt, eps, scale):
+def _crosses_after(vp, v, e, ts, nxt, prv_of, eps, scale):
     """Whether an edge at vertex ``v`` properly crosses edge ``e`` at times ``ts``."""
-    m = len(vp)
-    prv = (v - 1) % m
+    prv = prv_of[v]
     a = _positions(vp, e, ts)
     b = _positions(vp, nxt[e], ts)
     out = np.zeros(len(v), bool)
@@ -355,10 +404,21 @@ def validity(morph, frames: int = 201) -> Validity:
     ``interpolation="cubic"`` they are searched on ``4 * frames`` samples
     instead (the exact search assumes straight motion between knots).
 
+    With several rings (``morph.rings``) every ring must stay simple and
+    the rings must never cross or touch each other: the exact search runs
+    over the edges of all rings, and a sampled frame is valid when its open
+    rings (a ring collapsed to a point or a segment is absent, see
+    :func:`growmorph.morphs.open_ring`) are simple and disjoint (GEOS
+    ``is_simple`` of them all), their even-odd region
+    (:meth:`growmorph.Morph.geometry`) is valid, and every ring runs the way
+    its nesting says (an exterior, inside an even number of rings,
+    counter-clockwise; a hole clockwise), so that even-odd and nonzero
+    fills agree. A ring that opens must be clear of the others from then on.
+    When no ring is open the frame is invalid ("collapsed").
+
     Parameters
     ----------
     morph : PathMorph
-        One ring (``morph.rings``); several rings are not supported yet.
     frames : int
         Sampled frames for touching and spikes.
 
@@ -369,7 +429,7 @@ def validity(morph, frames: int = 201) -> Validity:
     Raises
     ------
     UnsupportedShapeError
-        A morph of several rings, or one that is not made of vertex paths.
+        A morph that is not made of vertex paths.
 
     Examples
     --------
@@ -385,15 +445,16 @@ def validity(morph, frames: int = 201) -> Validity:
         raise UnsupportedShapeError(
             f"validity: {type(morph).__name__} is not made of vertex paths; "
             "the certificate takes vertex-path morphs (every method but edge-angle)")
-    if len(morph.rings) > 1:
-        raise UnsupportedShapeError(
-            f"validity: the morph has {len(morph.rings)} rings; the certificate takes one")
-    off = _endpoint_mismatch(morph)
+    several = len(morph.rings) > 1
+    off, why = (_rings_endpoint_mismatch(morph) if several else (_endpoint_mismatch(morph), ""))
     if off is not None:
-        return Validity(False, off, None, f"the frame at t = {off:g} is not the input shape")
+        return Validity(False, off, None, why or f"the frame at t = {off:g} is not the input shape")
     if getattr(morph, "interpolation", "linear") == "cubic":
         ts = np.linspace(0.0, 1.0, 4 * frames)
-        hit = np.flatnonzero(crossing_frames(morph.frames(ts), inner_only=False))
+        if several:
+            hit = np.flatnonzero([bool(p) for p in _ring_frame_problems(morph, ts)])
+        else:
+            hit = np.flatnonzero(crossing_frames(morph.frames(ts), inner_only=False))
         t_cross = float(ts[hit[0]]) if len(hit) else None
     else:
         t_cross = first_crossing_time(morph)
@@ -401,7 +462,12 @@ def validity(morph, frames: int = 201) -> Validity:
     if t_cross is not None:
         ts = ts[ts < t_cross]
     t_bad, reason = None, ""
-    if len(ts):
+    if len(ts) and several:
+        problems = _ring_frame_problems(morph, ts)
+        bad = [k for k, why in enumerate(problems) if why]
+        if bad:
+            t_bad, reason = float(ts[bad[0]]), problems[bad[0]]
+    elif len(ts):
         bad = np.flatnonzero(invalid_frames(morph.frames(ts)))
         if len(bad):
             t_bad = float(ts[bad[0]])
@@ -418,18 +484,137 @@ def validity(morph, frames: int = 201) -> Validity:
     return Validity(True, None, None, "")
 
 
+def _ring_frame_problems(morph, ts) -> list:
+    """What is wrong with the frame of several rings at each time (``''``: nothing)."""
+    stack = morph.frames(np.asarray(ts, dtype=np.float64))
+    return [_ring_frame_problem(frame, morph.rings) for frame in stack]
+
+
+def _ring_frame_problem(frame, rings) -> str:
+    """``''`` when the rings of one frame are valid (see :func:`validity`), else why not."""
+    from .geometry import signed_area
+    from .morphs import even_odd_geometry, nesting, open_ring
+
+    kept = [(k, open_ring(frame[lo:hi])) for k, (lo, hi) in enumerate(rings)]
+    kept = [(k, r) for k, r in kept if r is not None]
+    if not kept:
+        return "collapsed"
+    which, open_rings = [k for k, _ in kept], [r for _, r in kept]
+    lines = shapely.MultiLineString([np.vstack([r, r[:1]]) for r in open_rings])
+    if not shapely.is_simple(lines):
+        return "rings cross or touch (themselves or each other)"
+    geom = even_odd_geometry(open_rings)
+    if not shapely.is_valid(geom):
+        return shapely.is_valid_reason(geom)
+    depth, _ = nesting(open_rings)
+    for k, r, d in zip(which, open_rings, depth):
+        if (signed_area(r) > 0) != (d % 2 == 0):
+            kind = "hole (clockwise)" if signed_area(r) < 0 else "exterior (counter-clockwise)"
+            return f"ring {k}, a {kind}, lies inside {d} ring(s): even-odd and nonzero fills differ"
+    return ""
+
+
 def _endpoint_mismatch(morph):
     """0.0 or 1.0 where the frame's region is not the input shape's, else None."""
-    import shapely
     from shapely.geometry import Polygon
 
     for t, shape in ((0.0, morph.source), (1.0, morph.target)):
         ring = np.asarray(morph.at(t))
         ring = ring[np.any(ring != np.roll(ring, 1, axis=0), axis=1)]
-        want = shapely.make_valid(Polygon(np.asarray(shape, float)))
+        shape = np.asarray(shape, float)
         if len(ring) < 3:
             return t
+        if _traces(ring, shape):
+            continue
+        want = shapely.make_valid(Polygon(shape))
         got = shapely.make_valid(Polygon(ring))  # what a frame fills (spikes drop out)
         if got.symmetric_difference(want).area > tol.relative * max(want.area, TINY):
             return t
     return None
+
+
+def _traces(ring, shape) -> bool:
+    """Whether ``ring`` runs along ``shape`` exactly: its vertices in order, in the same
+    direction, and every other vertex of ``ring`` on the edge of ``shape`` it lies between.
+
+    The usual endpoint of a morph is its input with vertices added on its
+    edges; this recognises it without an overlay. False only means "not
+    recognised" (the caller then compares regions).
+    """
+    n, m = len(shape), len(ring)
+    if n < 3 or m < n:
+        return False
+    keys = np.ascontiguousarray(ring).view(np.dtype((np.void, 16))).ravel()
+    want = np.ascontiguousarray(shape).view(np.dtype((np.void, 16))).ravel()
+    order = np.argsort(keys, kind="stable")
+    pos = np.searchsorted(keys[order], want)
+    if (pos >= m).any():
+        return False
+    at = order[pos]
+    if (keys[at] != want).any() or len(np.unique(at)) != n:
+        return False
+    first = int(np.argmin(at))  # the input's vertex that the ring meets first
+    at, shape = np.roll(at, -first), np.roll(shape, -first, axis=0)
+    gaps = np.diff(np.concatenate([at, at[:1] + m]))
+    if (gaps <= 0).any() or gaps.sum() != m:
+        return False  # the input's vertices out of order, or visited twice
+    # every ring vertex on the input edge from at[j] to at[j + 1], moving forward
+    edge = np.repeat(np.arange(n), gaps)
+    rolled = np.roll(ring, -int(at[0]), axis=0)
+    a, b = shape[edge], shape[(edge + 1) % n]
+    d = b - a
+    w = rolled - a
+    length2 = (d * d).sum(axis=1)
+    s = (w * d).sum(axis=1) / np.maximum(length2, TINY)
+    off = np.abs(_cross(d[:, 0], d[:, 1], w[:, 0], w[:, 1])) / np.sqrt(np.maximum(length2, TINY))
+    run = np.arange(m) - np.repeat(np.cumsum(gaps) - gaps, gaps)
+    inner = run > 0
+    if not inner.any():
+        return True
+    size = scale_of(shape)
+    ok = (off[inner] <= tol.length * size) & (s[inner] > 0) & (s[inner] < 1)
+    # strictly forward along each edge: no vertex turns back (a spike)
+    step = np.diff(s)
+    forward = step[inner[1:]] > 0
+    return bool(ok.all() and forward.all())
+
+
+def _rings_endpoint_mismatch(morph):
+    """(t, reason) where the frame of several rings is not the input region, else (None, '')."""
+    from .morphs import even_odd_geometry, open_ring
+
+    for t, shape, key in ((0.0, morph.source, "source_rings"), (1.0, morph.target, "target_rings")):
+        points = np.asarray(shape, dtype=np.float64)
+        frame = np.asarray(morph.at(t))
+        slices = morph.meta.get(key) or _input_slices(points, frame, morph.rings)
+        if slices is None:
+            return t, (f"the frame at t = {t:g} cannot be compared with the input: its rings "
+                       f"are not known (meta[{key!r}])")
+        want = shapely.make_valid(even_odd_geometry(
+            [r for r in (open_ring(points[lo:hi]) for lo, hi in slices) if r is not None]))
+        got = shapely.make_valid(morph.geometry(t))
+        if got.symmetric_difference(want).area > tol.relative * max(want.area, TINY):
+            return t, f"the frame at t = {t:g} is not the input shape"
+    return None, ""
+
+
+def _input_slices(points, frame, rings):
+    """The rings of the stacked input ``points`` read off the frame that shows them.
+
+    Each ring of the frame that runs through input vertices gives the span
+    of those vertices; the spans must cut the input into consecutive rings.
+    None when they do not.
+    """
+    if len(points) == len(frame) and np.array_equal(points, frame):
+        return rings
+    index = {tuple(p): k for k, p in enumerate(points.tolist())}
+    spans = []
+    for lo, hi in rings:
+        hits = [index[q] for q in map(tuple, frame[lo:hi].tolist()) if q in index]
+        if hits:
+            spans.append((min(hits), max(hits) + 1))
+    spans.sort()
+    if (not spans or spans[0][0] != 0 or spans[-1][1] != len(points)
+            or any(a[1] != b[0] for a, b in zip(spans, spans[1:]))):
+        return None
+    return tuple(spans)

@@ -171,23 +171,18 @@ def _report(written, stream=None):
 def warn_uncertified(m, stream=None):
     """One line on stderr when a morph is known to cross itself (``meta['certified']``).
 
-    A morph of several rings has no certificate yet: its frames are sampled
-    instead (:func:`growmorph.baselines.rings.first_invalid_time`).
+    For several rings the certificate (:func:`growmorph.validity`) covers the
+    rings crossing or touching each other too, and the advice differs.
     """
-    if m.meta.get("certified") is None and len(m.rings) > 1:
-        from .baselines.rings import first_invalid_time
-
-        t = first_invalid_time(m, 201)
-        if t is None:
-            return False
-        print(f"growmorph: warning: the rings cross or touch first at t = {t:.2f} (201 frames "
-              "sampled; morphs of several rings are not certified yet); move the shapes or "
-              "try --align centre", file=stream or sys.stderr)
-        return True
     if m.meta.get("certified") is not False:
         return False
     t = m.meta.get("first_invalid_t")
     at = f" first at t = {t:.2f}" if t is not None else ""
+    if len(m.rings) > 1:
+        advice = "try the default method (auto), or move the shapes (--align centre)"
+        print(f"growmorph: warning: the rings cross or touch{at}; {advice}",
+              file=stream or sys.stderr)
+        return True
     print(f"growmorph: warning: the outline crosses itself{at}; try --method auto, "
           "--schedule sequential, or move the shapes", file=stream or sys.stderr)
     return True

@@ -13,7 +13,7 @@ import numpy as np
 from .errors import InvalidOptionError, check_choice
 from .paths import INTERPOLATIONS, VertexPaths
 
-__all__ = ["Morph", "PathMorph"]
+__all__ = ["Morph", "PathMorph", "even_odd_geometry", "nesting", "open_ring"]
 
 #: Draws frames for Jupyter: ``(frames, rings=...) -> SVG text``. Set by
 #: :mod:`growmorph.io.svg_out` when it loads (``import growmorph`` does), so
@@ -89,13 +89,16 @@ class Morph:
         Parameters
         ----------
         n_or_ts : int or (T,) array-like
-            A number of frames (>= 1; one frame is ``t = 0``) or the times.
+            A number of frames (>= 1; one frame is ``t = 0``) or the times. A
+            scalar is always a count, and a float must then be integral
+            (``21.0`` is 21 frames, as a count read from a file or computed
+            comes as a float): one time is asked for as ``at(t)`` or as a
+            sequence ``[t]``, so a scalar ``0.5`` is refused rather than read
+            as a time.
         """
-        if np.ndim(n_or_ts) == 0 and isinstance(n_or_ts, (int, np.integer)):
-            if n_or_ts < 1:
-                raise InvalidOptionError(f"frames: expected at least 1 frame, got {n_or_ts}")
-            ts = np.linspace(0.0, 1.0, int(n_or_ts))
-            return self._evaluate(ts)
+        if np.ndim(n_or_ts) == 0:
+            n = _frame_count(n_or_ts)
+            return self._evaluate(np.linspace(0.0, 1.0, n))
         return self._evaluate(np.atleast_1d(self._times(n_or_ts)).ravel())
 
     @property
@@ -108,33 +111,21 @@ class Morph:
         return ((0, self.n_vertices),)
 
     def geometry(self, t):
-        """The frame at ``t`` as a shapely geometry (Polygon or MultiPolygon).
+        """The frame at ``t`` as a shapely geometry (Polygon or MultiPolygon), even-odd.
 
         Rings are split by :attr:`rings`; repeated consecutive vertices are
-        dropped; counter-clockwise rings are exteriors, clockwise ones holes
-        of the exterior that contains them. The result is what the frame
-        fills; check ``shapely.is_valid`` for the quality standard.
+        dropped and a ring collapsed to a point or a segment is absent
+        (:func:`open_ring`). What remains is the *even-odd* region of the
+        rings, the region an SVG path with ``fill-rule="evenodd"`` fills: a
+        ring inside an even number of others is an exterior, inside an odd
+        number a hole of the innermost ring around it, whatever its
+        orientation (:func:`even_odd_geometry`). Rings that cross or touch
+        have no such faithful form, and the result is then invalid for
+        GEOS; check ``shapely.is_valid`` for the quality standard.
         """
-        from shapely.geometry import MultiPolygon, Polygon
-
-        from .geometry import signed_area
-
         pts = np.asarray(self.at(float(t)))[:, :2]
-        shells, holes = [], []
-        for lo, hi in self.rings:
-            ring = pts[lo:hi]
-            ring = ring[np.any(ring != np.roll(ring, 1, axis=0), axis=1)]
-            if len(ring) < 3:
-                continue  # a collapsed ring is absent
-            (shells if signed_area(ring) > 0 else holes).append(ring)
-        polys = []
-        for shell in shells:
-            outer = Polygon(shell)
-            inner = [h for h in holes if outer.contains(Polygon(h).representative_point())]
-            polys.append(Polygon(shell, inner))
-        if len(polys) == 1:
-            return polys[0]
-        return MultiPolygon(polys) if polys else Polygon()
+        rings = [open_ring(pts[lo:hi]) for lo, hi in self.rings]
+        return even_odd_geometry([r for r in rings if r is not None])
 
     def _repr_svg_(self):
         """A filmstrip for Jupyter, drawn by the io layer (None before it is loaded)."""
@@ -196,10 +187,9 @@ class PathMorph(Morph):
 
     Notes
     -----
-    :func:`growmorph.validity` treats the vertices as one ring, so a morph of
-    several rings does not claim a certificate: ``meta["certified"]``,
-    ``meta["first_invalid_t"]`` and ``meta["validity"]`` are ``None`` and
-    ``meta["certified_note"]`` says why.
+    ``meta["certified"]``, ``meta["first_invalid_t"]`` and ``meta["validity"]``
+    come from :func:`growmorph.validity` on first use, for one ring or
+    several.
     """
 
     def __init__(self, source, target, paths: VertexPaths, method: str,
@@ -209,10 +199,6 @@ class PathMorph(Morph):
         self._rings = None
         if rings is not None:
             self._rings = _checked_rings(rings, len(paths))
-            if len(self._rings) > 1:
-                meta.update(certified=None, first_invalid_t=None, validity=None,
-                            certified_note="not certified: the certificate takes one ring, "
-                                           f"this morph has {len(self._rings)}")
         # the certificate is about 2D outlines; a mesh morph keeps a plain dict
         super().__init__(source, target, method,
                          _CertifiedMeta(meta, self) if paths.dim == 2 else meta)
@@ -246,3 +232,90 @@ def _checked_rings(rings, m: int) -> tuple:
             f"rings: expected consecutive non-empty (start, stop) slices from 0 to {m}, "
             f"got {list(out)}")
     return out
+
+
+def _frame_count(n) -> int:
+    """A scalar count of frames as an int: integral and >= 1 (see :meth:`Morph.frames`)."""
+    try:
+        count = float(n)
+    except (TypeError, ValueError) as err:
+        raise InvalidOptionError(f"frames: expected a number of frames, got {n!r}") from err
+    if not (np.isfinite(count) and count == int(count)):
+        raise InvalidOptionError(
+            f"frames: expected a whole number of frames (one time: at(t) or [t]), got {n!r}")
+    if count < 1:
+        raise InvalidOptionError(f"frames: expected at least 1 frame, got {n!r}")
+    return int(count)
+
+
+def open_ring(ring):
+    """The ring without repeated consecutive vertices, or None when it is collapsed.
+
+    Collapsed means fewer than three distinct vertices, or all of them on
+    one line to ``tol.length`` of the ring's own size (the smallest singular
+    value of its centred vertices): a ring being born or closing is a point
+    or a segment, and counts as absent from the frame. The size is the
+    ring's own, so a small ring of real shape is open.
+    """
+    from .tolerance import tol
+
+    r = np.asarray(ring, dtype=np.float64)
+    r = r[np.any(r != np.roll(r, 1, axis=0), axis=1)]
+    if len(r) < 3:
+        return None
+    span = r.max(axis=0) - r.min(axis=0)
+    size = float(np.hypot(span[0], span[1]))
+    flat = np.linalg.svd(r - r.mean(axis=0), compute_uv=False)[-1]
+    return None if flat <= tol.length * size * np.sqrt(len(r)) else r
+
+
+def even_odd_geometry(rings):
+    """The even-odd region of open rings as a Polygon or MultiPolygon.
+
+    Nesting is read from each ring's first vertex (rings that neither cross
+    nor touch are nested one way only): a ring with an even number of rings
+    around it is an exterior, one with an odd number a hole of the
+    innermost ring around it. Rings that cross give an invalid geometry.
+    """
+    from shapely.geometry import MultiPolygon, Polygon
+
+    if not rings:
+        return Polygon()
+    depth, parent = nesting(rings)
+    holes = {i: [] for i in range(len(rings)) if depth[i] % 2 == 0}
+    odd_parent = False
+    for i in np.flatnonzero(depth % 2 == 1):
+        odd_parent |= int(parent[i]) not in holes
+        holes.setdefault(int(parent[i]), []).append(rings[i])
+    pieces = [Polygon(rings[i], holes[i]) for i in sorted(holes)]
+    if odd_parent:  # only crossing rings nest like that: keep them all, GEOS says invalid
+        return MultiPolygon(pieces)
+    return pieces[0] if len(pieces) == 1 else MultiPolygon(pieces)
+
+
+def nesting(rings):
+    """Depth of every ring (how many rings lie around it) and its parent (-1: none).
+
+    Read from each ring's first vertex: rings that neither cross nor touch
+    nest one way only. The parent is the innermost ring around it.
+    """
+    import shapely
+
+    n = len(rings)
+    depth = np.zeros(n, np.int64)
+    parent = np.full(n, -1, np.int64)
+    if n < 2:
+        return depth, parent
+    coords = np.concatenate([np.asarray(r, dtype=np.float64) for r in rings])
+    polys = shapely.polygons(shapely.linearrings(
+        coords, indices=np.repeat(np.arange(n), [len(r) for r in rings])))
+    firsts = np.array([r[0] for r in rings], dtype=np.float64)
+    inside = np.zeros((n, n), bool)  # inside[i, j]: ring i lies in ring j
+    for j in range(n):
+        inside[:, j] = shapely.contains_xy(polys[j], firsts[:, 0], firsts[:, 1])
+    np.fill_diagonal(inside, False)
+    depth = inside.sum(axis=1)
+    for i in np.flatnonzero(depth):
+        around = np.flatnonzero(inside[i])
+        parent[i] = around[np.argmax(depth[around])]
+    return depth, parent

@@ -158,7 +158,7 @@ class VertexPaths:
             # p0 + u (p1 - p0): exact at u = 0 and for a vertex at rest; at
             # u = 1 the end knot itself (the sum is off by rounding), so
             # vertices resting at one point coincide to the last bit
-            u = dt
+            u = np.ones_like(dt)  # a segment of no duration is over at once
             np.divide(dt, h, out=u, where=h > 0)
             end = u >= 1.0
             if u.size < 4096:  # small: fewest numpy calls

@@ -167,10 +167,38 @@ def test_what_the_certificate_cannot_take_is_refused():
     ea = growmorph.morph(square(), square(1, 1), method="edge-angle")
     with pytest.raises(UnsupportedShapeError, match="vertex paths"):
         validity(ea)
-    from shapely.geometry import Polygon as P
+    ea.source = np.vstack([ea.source, ea.source])  # nor a stacked morph of several rings
+    with pytest.raises(UnsupportedShapeError, match="vertex paths"):
+        validity(ea)
 
-    holed = P(square(s=4), [square(1, 1, 1)[::-1]])
-    two = growmorph.morph(holed, P(square(0.5, 0.5, 4), [square(1.5, 1.5, 1)[::-1]]),
-                          method="linear")
-    with pytest.raises(UnsupportedShapeError, match="rings"):
-        validity(two)
+
+def test_an_endpoint_tracing_the_input_is_recognised_without_an_overlay():
+    from growmorph.certificate import _traces
+
+    sq = square(0, 0, 2)
+    extra = np.array([[0, 0], [0.5, 0], [1.5, 0], [2, 0], [2, 2], [0, 2], [0, 1]], float)
+    assert _traces(extra, sq)
+    assert _traces(np.roll(extra, 3, axis=0), sq)  # any start
+    assert not _traces(extra[::-1].copy(), sq)  # the other way round
+    back = extra.copy()
+    back[1:3] = [[1.5, 0], [0.5, 0]]  # out and back along the edge: a spike
+    assert not _traces(back, sq)
+    off = extra.copy()
+    off[1, 1] = 1e-6  # off the edge
+    assert not _traces(off, sq)
+    assert not _traces(extra[[0, 1, 2, 3, 4, 6]], sq)  # the corner (0, 2) missing
+    assert not _traces(np.vstack([extra, [[0, 1.5]]]), sq)  # past the edge's end
+    twice = np.array([[0, 0], [2, 0], [2, 2], [0, 2], [0, 0], [1, 0]], float)
+    assert not _traces(twice, sq)
+
+
+def test_an_endpoint_off_the_input_by_a_little_is_not_certified():
+    sq = square(0, 0, 2)
+    end = np.array([[0, 0], [1, -1e-4], [2, 0], [2, 2], [0, 2]], float)  # a dent
+    start = np.array([[0, 0], [1, 0], [2, 0], [2, 2], [0, 2]], float)
+    vp = VertexPaths(np.tile([0.0, 1.0], (5, 1)), np.stack([start, end], axis=1))
+    m = PathMorph(sq, sq, vp, "linear")
+    v = validity(m)
+    assert not v.certified and v.first_invalid_t == 1.0
+    exact = PathMorph(sq, sq, VertexPaths(vp.times, np.stack([start, start], axis=1)), "linear")
+    assert validity(exact).certified

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pytest
 
+import growmorph
 from growmorph.cli import main
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
@@ -345,17 +346,16 @@ def test_linear_morphs_shapes_with_holes_end_to_end(tmp_path):
               "-o", tmp_path / "m.svg", "--gif", tmp_path / "m.gif", "--png", tmp_path / "m.png",
               "--json", tmp_path / "m.json", "--frames", "6", "--size", "80")
     assert res.returncode == 0, res.stderr
-    # no certificate for several rings: sampled frames instead, and a warning if one is bad
-    from growmorph.baselines.rings import first_invalid_time
+    # several rings are certified too, and a bad one gets one warning line
     from growmorph.io.morph_json import load
 
-    t = first_invalid_time(load(tmp_path / "m.json"))
-    if t is None:
+    v = growmorph.validity(load(tmp_path / "m.json"))
+    if v.certified:
         assert res.stderr == ""
     else:
-        assert res.stderr == (f"growmorph: warning: the rings cross or touch first at t = {t:.2f} "
-                              "(201 frames sampled; morphs of several rings are not certified "
-                              "yet); move the shapes or try --align centre\n")
+        assert res.stderr == (f"growmorph: warning: the rings cross or touch first at t = "
+                              f"{v.first_invalid_t:.2f}; try the default method (auto), or "
+                              "move the shapes (--align centre)\n")
     svg = (tmp_path / "m.svg").read_text()
     assert svg.count("<path") == 1 and 'fill-rule="evenodd"' in svg
     data = json.loads((tmp_path / "m.json").read_text())

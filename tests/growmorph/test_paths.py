@@ -77,3 +77,13 @@ def test_start_end_travel():
     np.testing.assert_allclose(vp.start(), [[0, 0], [0, 0]])
     np.testing.assert_allclose(vp.end(), [[2, 0], [2, 0]])
     np.testing.assert_allclose(vp.travel(), [2, 2 * np.sqrt(2)])
+
+
+@pytest.mark.parametrize("frames", [3, 3000])  # the small and the large evaluation
+def test_a_segment_of_no_duration_is_over_at_once(frames):
+    # the last two knots share a time: from then on the vertex is at the last knot
+    vp = VertexPaths([[0.0, 0.5, 0.5]], [[[0.0, 0.0], [1.0, 0.0], [1.0, 2.0]]])
+    ts = np.linspace(0.0, 1.0, frames)
+    out = vp.evaluate(ts)[:, 0]
+    assert (out[ts >= 0.5] == [1.0, 2.0]).all()
+    assert np.allclose(out[ts < 0.5], np.column_stack([2 * ts[ts < 0.5], 0 * ts[ts < 0.5]]))

@@ -146,7 +146,8 @@ def test_json_round_trip_keeps_the_rings(tmp_path):
     np.testing.assert_array_equal(back.frames(11), m.frames(11))
     assert back.meta["source_rings"] == m.meta["source_rings"]
     assert back.meta["target_rings"] == m.meta["target_rings"]
-    assert back.meta.get("certified") is None  # several rings: no certificate claimed
+    # several rings are certified like one, and the file gives the same answer
+    assert back.meta["certified"] == m.meta["certified"] is not None
     assert back.geometry(1.0).symmetric_difference(glyph("B")).area < 1e-9
     data = json.loads((tmp_path / "m.json").read_text())
     assert data["rings"] == [list(r) for r in m.rings]

@@ -1,0 +1,99 @@
+"""Speed of the certificate (issue 9): ``growmorph.validity(m)`` per morph, by size.
+
+The 80 dev pairs are centred (each shape's centroid at the origin, as in
+``bench_crossing_free.py``) and morphed with ``method="geodesic"`` and
+``"auto"``. For every morph, side by side in the same round:
+
+- ``validity``: ``growmorph.validity(m)``, the certificate (exact crossings
+  at every t, GEOS validity of 199 sampled inner frames, the endpoints);
+- ``sampled``: the plain test it replaces for the frames, shapely's
+  vectorised ``is_valid`` of the 201 frames (repeated consecutive vertices
+  dropped), frames evaluated included. It sees no crossing between frames.
+
+Times are medians of ``--runs`` calls per morph, then medians over the
+morphs of each size band (vertices M of the morph). The load average is
+printed: on a shared machine compare the columns of one run, not runs.
+
+Usage: ``python benchmarks/bench_certificate.py [PAIRS.json] [--runs 5]``
+"""
+
+import argparse
+import os
+import time
+from pathlib import Path
+
+import numpy as np
+import shapely
+from shapely.geometry import Polygon
+
+import growmorph
+from growmorph.study.datasets import load_pairs
+
+HERE = Path(__file__).resolve().parent
+DEFAULT_PAIRS = HERE.parent.parent / "shared" / "corpus" / "dev_pairs.json"
+BANDS = [(0, 200), (200, 400), (400, 600), (600, 10**9)]
+
+
+def centred(ring):
+    ring = np.asarray(ring, dtype=np.float64)
+    return ring - np.asarray(Polygon(ring).centroid.coords[0])
+
+
+def sampled_is_valid(m, frames=201) -> bool:
+    """All ``frames`` frames valid for GEOS (repeats dropped), shapely only."""
+    f = m.frames(frames)
+    keep = np.any(f != np.roll(f, 1, axis=1), axis=2)
+    counts = keep.sum(axis=1)
+    if (counts < 3).any():
+        return False
+    rings = shapely.linearrings(f[keep], indices=np.repeat(np.arange(len(f)), counts))
+    return bool(shapely.is_valid(shapely.polygons(rings)).all())
+
+
+def median_ms(fn, runs):
+    ts = []
+    for _ in range(runs):
+        t0 = time.perf_counter()
+        fn()
+        ts.append(time.perf_counter() - t0)
+    return 1e3 * float(np.median(ts))
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("pairs", nargs="?", default=str(DEFAULT_PAIRS))
+    ap.add_argument("--runs", type=int, default=5, help="calls per morph (median)")
+    ap.add_argument("--methods", default="geodesic,auto")
+    args = ap.parse_args(argv)
+    print("load average at start: " + " ".join(f"{x:.2f}" for x in os.getloadavg()))
+    pairs = load_pairs(args.pairs)
+    rows = []
+    for method in args.methods.split(","):
+        for p in pairs:
+            try:
+                m = growmorph.morph(centred(p["source"]), centred(p["target"]), method=method)
+            except growmorph.GrowmorphError:
+                continue
+            v = growmorph.validity(m)  # warm caches of the paths
+            sampled_is_valid(m)
+            rows.append((method, m.n_vertices, v.certified,
+                         median_ms(lambda m=m: growmorph.validity(m), args.runs),
+                         median_ms(lambda m=m: sampled_is_valid(m), args.runs)))
+    print(f"{len(pairs)} dev pairs, {len(rows)} morphs, median of {args.runs} calls per morph")
+    print("\n| method | vertices M | morphs | certified | validity ms | sampled is_valid ms "
+          "| ratio |\n|---|---|---|---|---|---|---|")
+    for method in args.methods.split(","):
+        for lo, hi in BANDS:
+            sel = [r for r in rows if r[0] == method and lo <= r[1] < hi]
+            if not sel:
+                continue
+            va = np.median([r[3] for r in sel])
+            sa = np.median([r[4] for r in sel])
+            band = f"{lo}-{hi - 1}" if hi < 10**9 else f">= {lo}"
+            print(f"| {method} | {band} | {len(sel)} | {sum(r[2] for r in sel)} | {va:.1f} "
+                  f"| {sa:.1f} | {va / sa:.2f} |")
+    print("\nload average at end: " + " ".join(f"{x:.2f}" for x in os.getloadavg()))
+
+
+if __name__ == "__main__":
+    main()
