@@ -7,9 +7,11 @@ Prints:
    (``UnsupportedShapeError``), have inexact endpoints (area of the
    symmetric difference between the even-odd region of the rings at t = 0
    or t = 1 and the input > 1e-9 of the input's area), and have a frame of
-   201 whose rings cross or touch themselves or each other (GEOS
-   ``is_simple`` of all rings; a ring collapsed to a point or a segment is
-   absent: :func:`growmorph.baselines.rings.first_invalid_time`); the share
+   201 that is invalid: a ring crosses or touches itself, or the even-odd
+   region of the rings is invalid for GEOS (rings crossing each other or
+   sharing a stretch of outline; meeting in single points is valid, as for
+   GEOS and in some inputs); a ring collapsed to a point or a segment is
+   absent (:func:`growmorph.certificate.ring_frame_problems`); the share
    certified by ``growmorph.validity`` where it takes the morph; and the
    median ms per morphed pair of ``morph()`` + ``frames(21)`` (median of
    ``--runs`` runs per pair). The issue's targets for the default are
@@ -56,7 +58,8 @@ from shapely import affinity
 from shapely.geometry import MultiPolygon, Polygon, shape
 
 import growmorph
-from growmorph.baselines.rings import collapsed, first_invalid_time
+from growmorph.baselines.rings import collapsed
+from growmorph.certificate import ring_frame_problems
 
 HERE = Path(__file__).resolve().parent
 DEFAULT_PAIRS = HERE.parent.parent / "shared" / "corpus" / "dev_pairs_holes.json"
@@ -152,6 +155,13 @@ def end_error(m, source, target):
                even_odd(f[1], m.rings).symmetric_difference(target).area / target.area)
 
 
+def first_bad_time(m):
+    """The first of FRAMES sampled times with an invalid frame (see the notes), or None."""
+    ts = np.linspace(0.0, 1.0, FRAMES)
+    bad = [t for t, why in zip(ts, ring_frame_problems(m, ts)) if why]
+    return float(bad[0]) if bad else None
+
+
 def certified(m):
     """``growmorph.validity(m).certified``, or None where it does not take the morph."""
     try:
@@ -185,7 +195,7 @@ def run_method(pairs, method, runs):
             continue
         err = end_error(m, p["source"], p["target"])
         rows.append({"status": "ok", "ms": ms, "end_error": err, "exact": err <= EXACT,
-                     "bad_t": first_invalid_time(m, FRAMES), "certified": certified(m),
+                     "bad_t": first_bad_time(m), "certified": certified(m),
                      "vertices": m.n_vertices, "rings": len(m.rings)})
     return rows
 

@@ -59,7 +59,8 @@ from .tolerance import TINY, scale_of, tol
 #: Time slabs of the broad phase (more: smaller boxes, more of them).
 _SLABS = 4
 
-__all__ = ["Validity", "first_crossing_time", "invalid_frames", "validity"]
+__all__ = ["Validity", "first_crossing_time", "invalid_frames", "ring_frame_problems",
+           "validity"]
 
 
 class Validity(NamedTuple):
@@ -408,9 +409,11 @@ def validity(morph, frames: int = 201) -> Validity:
     the rings must never cross or touch each other: the exact search runs
     over the edges of all rings, and a sampled frame is valid when its open
     rings (a ring collapsed to a point or a segment is absent, see
-    :func:`growmorph.morphs.open_ring`) are simple and disjoint (GEOS
-    ``is_simple`` of them all), their even-odd region
-    (:meth:`growmorph.Morph.geometry`) is valid, and every ring runs the way
+    :func:`growmorph.morphs.open_ring`) are each simple (GEOS ``is_simple``),
+    their even-odd region (:meth:`growmorph.Morph.geometry`) is valid for
+    GEOS (so rings neither cross nor share a stretch of outline; they may
+    meet in single points, as GEOS allows and inputs do: holes of an icon
+    meeting at a corner), and every ring runs the way
     its nesting says (an exterior, inside an even number of rings,
     counter-clockwise; a hole clockwise), so that even-odd and nonzero
     fills agree. A ring that opens must be clear of the others from then on.
@@ -452,7 +455,7 @@ def validity(morph, frames: int = 201) -> Validity:
     if getattr(morph, "interpolation", "linear") == "cubic":
         ts = np.linspace(0.0, 1.0, 4 * frames)
         if several:
-            hit = np.flatnonzero([bool(p) for p in _ring_frame_problems(morph, ts)])
+            hit = np.flatnonzero([bool(p) for p in ring_frame_problems(morph, ts)])
         else:
             hit = np.flatnonzero(crossing_frames(morph.frames(ts), inner_only=False))
         t_cross = float(ts[hit[0]]) if len(hit) else None
@@ -463,7 +466,7 @@ def validity(morph, frames: int = 201) -> Validity:
         ts = ts[ts < t_cross]
     t_bad, reason = None, ""
     if len(ts) and several:
-        problems = _ring_frame_problems(morph, ts)
+        problems = ring_frame_problems(morph, ts)
         bad = [k for k, why in enumerate(problems) if why]
         if bad:
             t_bad, reason = float(ts[bad[0]]), problems[bad[0]]
@@ -484,8 +487,12 @@ def validity(morph, frames: int = 201) -> Validity:
     return Validity(True, None, None, "")
 
 
-def _ring_frame_problems(morph, ts) -> list:
-    """What is wrong with the frame of several rings at each time (``''``: nothing)."""
+def ring_frame_problems(morph, ts) -> list:
+    """What is wrong with the frame of several rings at each time (``''``: nothing).
+
+    The sampled check of :func:`validity` for morphs of several rings (see
+    there); benchmarks and studies use it on any morph with ``rings``.
+    """
     stack = morph.frames(np.asarray(ts, dtype=np.float64))
     return [_ring_frame_problem(frame, morph.rings) for frame in stack]
 
@@ -500,9 +507,11 @@ def _ring_frame_problem(frame, rings) -> str:
     if not kept:
         return "collapsed"
     which, open_rings = [k for k, _ in kept], [r for _, r in kept]
-    lines = shapely.MultiLineString([np.vstack([r, r[:1]]) for r in open_rings])
-    if not shapely.is_simple(lines):
-        return "rings cross or touch (themselves or each other)"
+    closed = [np.vstack([r, r[:1]]) for r in open_rings]
+    owner = np.repeat(np.arange(len(closed)), [len(c) for c in closed])
+    simple = shapely.is_simple(shapely.linearrings(np.concatenate(closed), indices=owner))
+    if not np.all(simple):
+        return f"ring {which[int(np.argmin(simple))]} crosses or touches itself"
     geom = even_odd_geometry(open_rings)
     if not shapely.is_valid(geom):
         return shapely.is_valid_reason(geom)

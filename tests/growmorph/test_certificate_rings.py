@@ -67,7 +67,19 @@ def test_a_hole_touching_its_exterior_at_a_sampled_frame_is_reported_there():
     m = PathMorph(pts[:, 0], pts[:, 2], VertexPaths(times, pts), "linear", rings=[(0, 4), (4, 8)])
     v = validity(m)
     assert not v.certified and v.first_crossing_t is None  # it touches and goes back
-    assert v.first_invalid_t == pytest.approx(0.5) and "touch" in v.reason
+    assert v.first_invalid_t == pytest.approx(0.5) and v.reason  # GEOS: a shared stretch
+
+
+def test_holes_that_meet_in_one_point_are_valid_as_for_geos():
+    # two square holes meeting at a corner (as in some icons), the shape moving right
+    ext, h1, h2 = square(s=6), hole(1, 1, 2), hole(3, 3, 2)
+    assert Polygon(ext, [h1, h2]).is_valid
+    start = np.vstack([ext, h1, h2])
+    times = np.tile([0.0, 1.0], (12, 1))
+    pts = np.stack([start, start + [0.5, 0.0]], axis=1)
+    m = PathMorph(pts[:, 0], pts[:, 1], VertexPaths(times, pts), "linear",
+                  rings=[(0, 4), (4, 8), (8, 12)])
+    assert validity(m).certified
 
 
 def test_a_collapsed_hole_is_absent_and_must_be_clear_once_it_opens():
