@@ -266,6 +266,17 @@ def first_crossing_time(morph, eps: float | None = None):
     q0, q1 = (pv0[iv] + fv[k][:, None] * dq[iv] for k in (0, 1))
     a0, a1 = (pa0[ie] + fe[k][:, None] * da[ie] for k in (0, 1))
     b0, b1 = (pb0[ie] + fe[k][:, None] * db[ie] for k in (0, 1))
+    # A vertex stacked on an end of the edge for the whole piece (equal to
+    # the bit at both ends of it, all three linear there: equal throughout)
+    # sits on the edge's end, never in its inside: no crossing starts there,
+    # and such pairs are most of the candidates of growth morphs. Any
+    # rounding difference keeps the pair, so this can only skip safely.
+    stacked = (((q0 == a0).all(axis=1) & (q1 == a1).all(axis=1))
+               | ((q0 == b0).all(axis=1) & (q1 == b1).all(axis=1)))
+    if stacked.any():
+        live = ~stacked
+        q0, q1, a0, a1, b0, b1 = q0[live], q1[live], a0[live], a1[live], b0[live], b1[live]
+        v, e, lo, hi = v[live], e[live], lo[live], hi[live]
     roots, ok = _contact_roots(q0, q1, a0, a1, b0, b1, eps, scale)
     cand_t, cand_v, cand_e = [], [], []
     for r, good in zip(roots, ok):
