@@ -18,6 +18,7 @@ __all__ = [
     "box_pairs",
     "crossing_frames",
     "crossing_pairs",
+    "pole",
     "proper_crossings",
     "resample",
     "ring_polygon",
@@ -30,6 +31,20 @@ def signed_area(ring) -> float:
     p = np.asarray(ring, dtype=np.float64)
     x, y = p[:, 0], p[:, 1]
     return 0.5 * float(np.dot(x[:-1], y[1:]) - np.dot(y[:-1], x[1:]) + x[-1] * y[0] - y[-1] * x[0])
+
+
+def pole(polygon, scale: float) -> np.ndarray:
+    """The point of ``polygon``'s inside farthest from its outline (to ``1e-3 * scale``).
+
+    Shapely's ``polylabel``; its grid can miss a thin polygon, and then any
+    inside point (``representative_point``) is taken.
+    """
+    from shapely.ops import polylabel
+
+    p = polylabel(polygon, tolerance=1e-3 * scale)
+    if not polygon.contains(p):
+        p = polygon.representative_point()
+    return np.array([p.x, p.y])
 
 
 def ring_polygon(ring) -> Polygon:

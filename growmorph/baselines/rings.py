@@ -36,7 +36,7 @@ import shapely
 from shapely.geometry import Polygon
 
 from ..errors import GrowmorphError
-from ..geometry import signed_area
+from ..geometry import pole, signed_area
 from ..morphs import Morph, PathMorph
 from ..paths import VertexPaths
 from ..tolerance import scale_of, tol
@@ -86,16 +86,6 @@ def assign(rings_a, rings_b, scale: float) -> list:
     cost = ((ca[:, None, :] - cb[None, :, :]) ** 2).sum(axis=2) + (sa[:, None] - sb[None, :]) ** 2
     rows, cols = linear_sum_assignment(cost / scale ** 2)
     return sorted(zip(rows.tolist(), cols.tolist()))
-
-
-def pole(polygon, scale: float) -> np.ndarray:
-    """The point of ``polygon``'s inside farthest from its outline (to ``1e-3 * scale``)."""
-    from shapely.ops import polylabel
-
-    p = polylabel(polygon, tolerance=1e-3 * scale)
-    if not polygon.contains(p):  # polylabel's grid can miss a thin polygon
-        p = polygon.representative_point()
-    return np.array([p.x, p.y])
 
 
 def pair_rings(source, target) -> list:

@@ -57,6 +57,7 @@ import shapely
 from shapely.geometry import Polygon
 
 from ..errors import GrowmorphError, InvalidOptionError
+from ..geometry import pole
 from ..geometry import resample as resample_ring
 from ..morphs import PathMorph
 from ..paths import VertexPaths
@@ -189,22 +190,7 @@ def _kernel_pole(ring, scale):
         return None
     if kernel.geom_type != "Polygon":
         kernel = max(shapely.get_parts(kernel), key=lambda g: g.area)
-    from shapely.ops import polylabel
-
-    p = polylabel(kernel, tolerance=1e-3 * scale)
-    if not kernel.contains(p):  # polylabel's grid can miss a thin kernel
-        p = kernel.representative_point()
-    return np.array([p.x, p.y])
-
-
-def _pole(ring, scale):
-    from shapely.ops import polylabel
-
-    poly = Polygon(ring)
-    p = polylabel(poly, tolerance=1e-3 * scale)
-    if not poly.contains(p):
-        p = poly.representative_point()
-    return np.array([p.x, p.y])
+    return pole(kernel, scale)
 
 
 #: Share of an unpaired ring's time spent shrinking its seed into the point.
@@ -240,7 +226,7 @@ def _collapse(ring, scale, options):
     # inside the other: core-increment's containment case), then shrink that.
     # The user's method is not used here: the seed is ours, not a part.
     poly = Polygon(ring)
-    point = _pole(ring, scale)
+    point = pole(poly, scale)
     inradius = poly.exterior.distance(shapely.Point(point))
     angles = np.arange(8) * (np.pi / 4)
     octagon = np.column_stack([np.cos(angles), np.sin(angles)])
