@@ -36,7 +36,7 @@ from .errors import InvalidShapeError
 from .geometry import as_ring, signed_area
 
 __all__ = ["PolygonRings", "as_polygons", "as_rings", "describe", "is_simple", "ring_kinds",
-           "to_geometry"]
+           "stack_rings", "to_geometry"]
 
 _WHERE = re.compile(r"\[\s*([-+0-9.eE]+)\s+([-+0-9.eE]+)")
 
@@ -153,6 +153,13 @@ def as_polygons(shape, name: str = "shape") -> tuple:
             f"{name}: expected a Polygon, a MultiPolygon or an (N, 2) array, "
             f"got a {shape.geom_type}")
     return (PolygonRings(as_ring(shape, name)),)
+
+
+def stack_rings(rings):
+    """All rings one after the other, ``(N, 2)``, and the ``(start, stop)`` of each."""
+    rings = [np.asarray(r, dtype=np.float64) for r in rings]
+    stops = np.cumsum([len(r) for r in rings]).tolist()
+    return np.concatenate(rings), tuple(zip([0] + stops[:-1], stops))
 
 
 def as_rings(shape, name: str = "shape") -> list:

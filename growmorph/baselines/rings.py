@@ -39,6 +39,7 @@ from ..errors import GrowmorphError
 from ..geometry import pole, signed_area
 from ..morphs import Morph, PathMorph
 from ..paths import VertexPaths
+from ..shapes import stack_rings
 from ..tolerance import scale_of, tol
 
 __all__ = ["RingCorrespondence", "RingPair", "StackedMorph", "assign", "collapsed",
@@ -160,18 +161,12 @@ class RingCorrespondence(NamedTuple):
     @property
     def rings(self) -> tuple:
         """``(start, stop)`` of each ring among the morph's vertices."""
-        return _stack(self.starts)[1]
+        return stack_rings(self.starts)[1]
 
     def meta(self, **extra) -> dict:
         """The ``meta`` of a morph of these rings (see :func:`growmorph.baselines.linear`)."""
         return {"vertices": int(sum(len(r) for r in self.starts)), "ring_pairs": self.about,
                 "source_rings": self.source_rings, "target_rings": self.target_rings, **extra}
-
-
-def _stack(rings):
-    rings = [np.asarray(r, dtype=np.float64) for r in rings]
-    stops = np.cumsum([len(r) for r in rings]).tolist()
-    return np.concatenate(rings), tuple(zip([0] + stops[:-1], stops))
 
 
 def _labels(polygons) -> list:
@@ -229,16 +224,16 @@ def correspond_rings(source, target, correspond, ccw: bool = True) -> RingCorres
         pairs.append(pair)
         about.append({"kind": pair.kind, "source": i, "target": j, **info,
                       "point": None if pair.point is None else pair.point.tolist()})
-    a, a_rings = _stack(src_rings)
-    b, b_rings = _stack(tgt_rings)
+    a, a_rings = stack_rings(src_rings)
+    b, b_rings = stack_rings(tgt_rings)
     return RingCorrespondence(starts, ends, pairs, about, a, b, a_rings, b_rings)
 
 
 def straight_rings_morph(rings: RingCorrespondence, method: str, meta: dict | None = None,
                    interpolation: str = "linear") -> PathMorph:
     """The morph in which every vertex of ``rings`` moves straight from start to end."""
-    start, slices = _stack(rings.starts)
-    end, _ = _stack(rings.ends)
+    start, slices = stack_rings(rings.starts)
+    end, _ = stack_rings(rings.ends)
     paths = VertexPaths(np.tile([0.0, 1.0], (len(start), 1)), np.stack([start, end], axis=1))
     return PathMorph(rings.source, rings.target, paths, method, interpolation,
                      rings.meta(**(meta or {})), rings=slices)

@@ -61,7 +61,7 @@ from ..geometry import pole
 from ..geometry import resample as resample_ring
 from ..morphs import PathMorph
 from ..paths import VertexPaths
-from ..shapes import as_polygons
+from ..shapes import as_polygons, stack_rings
 from ..tolerance import scale_of, tol
 from .growing import GrowthPaths
 from .merger import block_times
@@ -416,8 +416,10 @@ def core_increment_rings(source, target, method: str = "auto", *, projection_ste
     Returns
     -------
     PathMorph
-        With ``m.rings`` (exteriors counter-clockwise, holes clockwise) and
-        ``meta["ring_plan"]``: one :class:`RingPlan` per ring.
+        With ``m.rings`` (exteriors counter-clockwise, holes clockwise),
+        ``meta["ring_plan"]``: one :class:`RingPlan` per ring, and
+        ``meta["source_rings"]``/``meta["target_rings"]``: where each input
+        ring is in ``m.source``/``m.target`` (the numbering of ``RingPlan.source``).
 
     Examples
     --------
@@ -450,9 +452,10 @@ def core_increment_rings(source, target, method: str = "auto", *, projection_ste
     builder = _Builder(options, scale)
     builder.match(_forest(a), _forest(b), None)
     paths, slices, plans = builder.assemble()
-    src = np.concatenate([r for poly in a for r in (poly.exterior, *poly.holes)])
-    tgt = np.concatenate([r for poly in b for r in (poly.exterior, *poly.holes)])
+    src, src_rings = stack_rings([r for poly in a for r in (poly.exterior, *poly.holes)])
+    tgt, tgt_rings = stack_rings([r for poly in b for r in (poly.exterior, *poly.holes)])
     meta = {"ring_plan": plans, "schedule": "sequential",
+            "source_rings": src_rings, "target_rings": tgt_rings,
             "options": {"method": method, "projection_steps": projection_steps,
                         "resample": resample, "timing": timing,
                         "interpolation": interpolation, "schedule": schedule}}

@@ -46,6 +46,8 @@ def test_a_shifted_square_with_a_hole_keeps_its_hole_and_stays_valid(method):
     assert plans[0].windows == {"vanish": (0.25, 0.5), "grow": (0.5, 0.75)}
     assert exact_ends(m, SQUARE_WITH_HOLE, b)
     assert invalid_times(m) == []
+    assert m.meta["source_rings"] == ((0, 4), (4, 8)) == m.meta["target_rings"]
+    assert m.meta["certified"] and growmorph.validity(m).certified
     frames = m.frames(11)
     (lo0, hi0), (lo1, hi1) = m.rings
     for f in frames[[0, -1]]:  # exteriors counter-clockwise, holes clockwise
@@ -95,6 +97,15 @@ def test_reversing_the_morph_plays_it_backwards():
     ab, ba = growmorph.morph(O_SHAPE, BAR), growmorph.morph(BAR, O_SHAPE)
     for t in (0.1, 0.3, 0.5, 0.8):
         assert ab.geometry(t).symmetric_difference(ba.geometry(1 - t)).area < 1e-9
+
+
+def test_holes_that_meet_in_a_point_are_certified_with_the_input_rings_known():
+    # two holes meeting at a corner (valid for GEOS, as in some icons), the shape shifted
+    a = Polygon([(0, 0), (6, 0), (6, 6), (0, 6)],
+                [[(1, 1), (1, 3), (3, 3), (3, 1)], [(3, 3), (3, 5), (5, 5), (5, 3)]])
+    assert a.is_valid
+    m = growmorph.morph(a, affinity.translate(a, 0.3, 0.2))
+    assert growmorph.validity(m).certified
 
 
 def test_a_hole_both_shapes_share_stays_where_it_is():
