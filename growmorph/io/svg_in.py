@@ -53,6 +53,8 @@ from shapely.geometry import MultiPolygon, Polygon
 from ..errors import InvalidShapeError, SvgError, UnsupportedShapeError
 from ..geometry import as_ring, signed_area
 from ..shapes import describe
+from ..tolerance import TINY
+from ..tolerance import tol as TOL  # `tol` is a local name here
 
 __all__ = ["MAX_BYTES", "Paint", "SvgShape", "list_shapes", "parse_source", "read_geometry",
            "read_input", "read_shape"]
@@ -60,7 +62,7 @@ __all__ = ["MAX_BYTES", "Paint", "SvgShape", "list_shapes", "parse_source", "rea
 #: Largest SVG accepted, in bytes.
 MAX_BYTES = 20 * 1024 * 1024
 #: Default chord tolerance, relative to the shape's size.
-TOLERANCE = 1e-3
+TOLERANCE = TOL.chord
 
 _SVG_NS = "{http://www.w3.org/2000/svg}"
 _SHAPES = ("path", "polygon", "polyline", "line", "rect", "circle", "ellipse")
@@ -313,9 +315,9 @@ def _stroke_region(shape):
     paint = shape.paint
     half = 0.5 * paint.stroke_width
     # round joins and caps within the flattening tolerance: r (1 - cos(step / 2)) <= tol
-    tol = max(shape.tolerance, 1e-12 * half)
+    tol = max(shape.tolerance, TOL.length * half)
     step = 2.0 * math.acos(max(-1.0, 1.0 - min(tol / half, 2.0)))
-    quad_segs = int(min(64, max(2, math.ceil((math.pi / 2) / max(step, 1e-9)))))
+    quad_segs = int(min(64, max(2, math.ceil((math.pi / 2) / max(step, TINY)))))
     style = {"quad_segs": quad_segs, "join_style": _JOINS[paint.linejoin],
              "mitre_limit": max(paint.miterlimit, 1.0)}
     pieces = []
@@ -496,7 +498,7 @@ def _flatten_segment(seg, tol, out):
         a, b = seg.point(t0), seg.point(t1)
         tm = 0.5 * (t0 + t1)
         m = seg.point(tm)
-        if abs(m - 0.5 * (a + b)) > tol and t1 - t0 > 1.0 / 65536:
+        if abs(m - 0.5 * (a + b)) > tol and t1 - t0 > TOL.curve_piece:
             stack.append((tm, t1))
             stack.append((t0, tm))
         else:
@@ -512,7 +514,7 @@ def _flatten(path, tol):
         pts = [sub[0].start]
         for seg in sub:
             _flatten_segment(seg, tol, pts)
-        closed = abs(pts[-1] - pts[0]) <= 1e-9 * max(1.0, abs(pts[0]))
+        closed = abs(pts[-1] - pts[0]) <= TOL.closing * max(1.0, abs(pts[0]))
         if closed:
             pts = pts[:-1]
         subs.append((pts, bool(closed)))
@@ -795,9 +797,33 @@ def read_geometry(source, shape_id: str | None = None, tolerance: float = TOLERA
     source, shape_id = _source_and_selector(source, shape_id)
     shapes = list_shapes(source, tolerance)
     try:
-        return _region(shapes, shape_id)[0]
+        geom = _region(shapes, shape_id)[0]
     except SvgError as err:
         raise _named(err, _label(source)) from err
+    return _without_slivers(geom, _label(source))
+
+
+def _without_slivers(geom, label):
+    """The geometry less pieces and holes of no width (a union's slivers), which draw
+    nothing and which every morph refuses (:func:`growmorph.geometry.as_ring`)."""
+    def drawn(coords):
+        try:
+            as_ring(np.asarray(coords))
+        except InvalidShapeError:
+            return False
+        return True
+
+    polys = []
+    for poly in getattr(geom, "geoms", [geom]):
+        if drawn(poly.exterior.coords):
+            polys.append(Polygon(poly.exterior, [h for h in poly.interiors if drawn(h.coords)]))
+    if len(polys) == len(getattr(geom, "geoms", [geom])) and all(
+            len(p.interiors) == len(q.interiors)
+            for p, q in zip(polys, getattr(geom, "geoms", [geom]))):
+        return geom
+    if not polys:
+        raise SvgError(f"{label}: draws nothing but slivers of no width")
+    return polys[0] if len(polys) == 1 else MultiPolygon(polys)
 
 
 def read_shape(source, shape_id: str | None = None, subpath: int | None = None,
