@@ -12,6 +12,23 @@ Data: the two terrain grids that ship with matplotlib (``jacksboro_fault_dem``
 and ``topobathy``), triangulated over a disc, and caps of icospheres. Prints
 a table of medians over several runs.
 
+A second table says where the supermesh's faces come from. A disc
+triangulation with ``n_i`` interior and ``n_b`` boundary vertices has
+``2 n_i + n_b - 2`` faces, so exactly
+
+    faces = Fa + Fb + 2 X + 2 C - 2 S_i - S_b + 2
+
+with ``X`` crossings, ``C`` centroids of split boundary faces, ``S_i``
+(``S_b``) interior (boundary) vertices the two inputs share: the
+re-triangulation adds nothing, the face count is fixed by the crossings.
+Some crossings are artificial (an input edge crossing a fan edge of a split
+boundary face, no edge of either input): ``mesh3d.feature_edges.
+drop_artificial_vertices`` removes them exactly (column 'dropped'). For the
+terrains the table adds Tutte weights and the reference of the same two
+grids laid on one square without any parametrisation (the identity): the
+crossing density of two aligned grids, what no parametrisation of the disc
+beats by much.
+
 Usage: ``python benchmarks/bench_supermesh.py [--runs N]``
 """
 
@@ -20,7 +37,9 @@ import time
 
 import numpy as np
 
-from mesh3d.overlay import supermesh
+from mesh3d.feature_edges import drop_artificial_vertices
+from mesh3d.mesh import boundary_loop
+from mesh3d.overlay import overlay_triangulations, supermesh
 from mesh3d.samples import terrain_disc
 
 
@@ -82,6 +101,73 @@ def quality(sm, A, B):
     return tiling, off, int((a <= 0).sum()), float(a.min())
 
 
+def face_budget(sm, A, B):
+    """X, C, S_i, S_b of the face count identity (module notes) and the identity's total."""
+    n = len(sm.uv)
+    bnd = np.zeros(n, bool)
+    bnd[boundary_loop(sm.faces)] = True
+    shared = (sm.source_vertex >= 0) & (sm.target_vertex >= 0)
+    X = sm.n_crossings
+    C = int(((sm.source_vertex < 0) & (sm.target_vertex < 0)).sum()) - X
+    si, sb = int((shared & ~bnd).sum()), int((shared & bnd).sum())
+    return X, C, si, sb, len(A[1]) + len(B[1]) + 2 * X + 2 * C - 2 * si - sb + 2
+
+
+def square_grid(n):
+    """The unit square in n x n cells, diagonals alternating like terrain_disc's."""
+    xs = np.linspace(0.0, 1.0, n + 1)
+    X, Y = np.meshgrid(xs, xs)
+    uv = np.column_stack([X.ravel(), Y.ravel()])
+    j, i = np.divmod(np.arange(n * n), n)
+    a = j * (n + 1) + i
+    b, c, d = a + 1, a + n + 2, a + n + 1
+    odd = ((i + j) % 2 == 1)[:, None]
+    first = np.where(odd, np.column_stack([a, b, c]), np.column_stack([a, b, d]))
+    second = np.where(odd, np.column_stack([a, c, d]), np.column_stack([b, c, d]))
+    return uv, np.stack([first, second], axis=1).reshape(-1, 3)
+
+
+#: Grid cells across of the source terrain of each terrain case (the target has one fewer).
+GRID_CELLS = {"terrains 3.1k / 3.1k": 45, "terrains 12.8k / 12.5k": 91}
+
+
+def structure_table(cases):
+    head = (f"{'case':24s} {'weights':10s} {'Fa+Fb':>6s} {'X':>6s} {'C':>4s} {'S_i':>4s} "
+            f"{'S_b':>4s} {'identity':>8s} {'faces':>7s} {'ratio':>5s} {'X/(Fa+Fb)':>9s} "
+            f"{'dropped':>7s} {'ratio':>5s} {'drop s':>6s}")
+    print("\nwhere the faces come from (faces = Fa + Fb + 2X + 2C - 2S_i - S_b + 2)")
+    print(head)
+    print("-" * len(head))
+    for name, A, B in cases:
+        nf = len(A[1]) + len(B[1])
+        for weights in ("mean-value", "tutte"):
+            if weights == "tutte" and name not in GRID_CELLS:
+                continue
+            sm = supermesh(A, B, weights=weights)
+            X, C, si, sb, total = face_budget(sm, A, B)
+            t0 = time.process_time()
+            clean, rem = drop_artificial_vertices(sm, A[1], B[1])
+            took = time.process_time() - t0
+            print(f"{name:24s} {weights:10s} {nf:6d} {X:6d} {C:4d} {si:4d} {sb:4d} {total:8d} "
+                  f"{len(sm.faces):7d} {len(sm.faces) / nf:5.2f} {X / nf:9.3f} {rem.removed:7d} "
+                  f"{len(clean.faces) / nf:5.2f} {took:6.2f}")
+        n = GRID_CELLS.get(name)
+        if n:
+            ua, fa = square_grid(n)
+            ub, fb = square_grid(n - 1)
+            ov = overlay_triangulations(ua, fa, ub, fb)
+            nf2 = len(fa) + len(fb)
+            X = len(ov.crossing_edges)
+            print(f"{'  same grids, one square':24s} {'identity':10s} {nf2:6d} {X:6d} "
+                  f"{'':4s} {'':4s} {'':4s} {'':8s} {len(ov.faces):7d} "
+                  f"{len(ov.faces) / nf2:5.2f} {X / nf2:9.3f}")
+    print("'identity': the right-hand side, equal to 'faces'; 'dropped': artificial vertices "
+          "removed exactly (crossings with split-face fan edges, centroids), then the 'ratio' "
+          "left and the CPU seconds that took; 'same grids, one square': the n x n and "
+          "(n - 1) x (n - 1) grids of the unit square (alternating diagonals) overlaid as "
+          "they are, no parametrisation")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=5)
@@ -93,6 +179,7 @@ def main(argv=None):
         ("terrains 12.8k / 12.5k", terrain_disc("jacksboro_fault_dem.npz", 91),
          terrain_disc("topobathy.npz", 90)),
     ]
+    assert set(GRID_CELLS) <= {name for name, _, _ in cases}
     head = (f"{'case':24s} {'faces A+B':>10s} {'super':>7s} {'ratio':>5s} {'cross':>6s} "
             f"{'merge s':>8s} {'(cpu)':>6s} {'shapely s':>9s} {'(cpu)':>6s} {'speedup':>7s} "
             f"{'tiling':>8s} {'off':>8s} "
@@ -118,6 +205,7 @@ def main(argv=None):
           "face's area; 'off': worst distance off the surfaces / bbox diagonal; 'flip': "
           "supermesh faces with area <= 0 in the domain; 'min area': the smallest (the "
           "domain's is ~pi)")
+    structure_table(cases)
 
 
 if __name__ == "__main__":

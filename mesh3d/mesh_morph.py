@@ -162,7 +162,8 @@ def _trimesh_colors(mesh):
 
 
 def morph(source, target, anchor=None, *, weights="mean-value", face_attributes=None,
-          corner_attributes=None) -> MeshMorph:
+          corner_attributes=None, pn_triangles=False, flip_edges=False, feature_angle=None,
+          approximate="target") -> MeshMorph:
     """Morph one disc mesh into another by topology merging (thesis chapter 4).
 
     Parameters
@@ -180,11 +181,32 @@ def morph(source, target, anchor=None, *, weights="mean-value", face_attributes=
     corner_attributes : dict, optional
         ``{name: (source_values, target_values)}`` per vertex ``(N, ...)`` or
         per corner ``(F, 3, ...)``: colours, texture coordinates, normals.
+    pn_triangles : bool
+        Place the supermesh vertices on the PN triangles (curved cubic
+        patches) of their input faces, built from the inputs' vertex normals,
+        instead of on the flat faces (thesis 4.4.1,
+        :mod:`mesh3d.pn_triangles`). Input vertices stay where they are.
+    flip_edges : bool
+        Flip auxiliary edges (never an input edge) to raise the smallest
+        angles at t = 0 and t = 1 together (thesis 4.4.2,
+        :mod:`mesh3d.edge_flips`); the tiling stays exact.
+    feature_angle : float, optional
+        Degrees. Insert exactly only the input edges whose dihedral angle is
+        larger (thesis 4.4.3, :mod:`mesh3d.feature_edges`): a smaller
+        supermesh that approximates the ``approximate`` input(s).
+    approximate : {'target', 'both'}
+        With ``feature_angle``: whose auxiliary edges are left out: the
+        target's (the thesis; t = 0 stays exact) or both inputs'.
 
     Returns
     -------
     MeshMorph
         ``at(0)`` lies on the source surface, ``at(1)`` on the target.
+        ``meta["exact"]`` names the ends whose faces tile the input exactly
+        (both by default; not the approximated end of ``feature_angle``, nor
+        either end on PN triangles); ``meta["adaptive"]``
+        (:class:`~mesh3d.feature_edges.AdaptiveReport`) and ``meta["flips"]``
+        (:class:`~mesh3d.edge_flips.FlipReport`) report the options.
 
     Examples
     --------
@@ -200,6 +222,8 @@ def morph(source, target, anchor=None, *, weights="mean-value", face_attributes=
 
     Va, Fa = as_arrays(source)
     Vb, Fb = as_arrays(target)
+    sm, quality = _improve(sm, source, target, (Va, Fa), (Vb, Fb), pn_triangles, flip_edges,
+                           feature_angle, approximate)
     fattr, cattr = {}, {}
     ca, cb = _trimesh_colors(source), _trimesh_colors(target)
     if ca is not None and cb is not None:
@@ -211,7 +235,46 @@ def morph(source, target, anchor=None, *, weights="mean-value", face_attributes=
     for name, (a, b) in (corner_attributes or {}).items():
         cattr[name] = (_corner_on(sm, _as_corner(a, Fa, len(Va), name), source=True),
                        _corner_on(sm, _as_corner(b, Fb, len(Vb), name), source=False))
-    return MeshMorph(sm, Va, Vb, Fa, Fb, fattr, cattr)
+    m = MeshMorph(sm, Va, Vb, Fa, Fb, fattr, cattr)
+    m.meta.update(quality)
+    return m
+
+
+def _improve(sm, source, target, A, B, pn, flips, feature_angle, approximate):
+    """The quality options of :func:`morph`, in this order: feature edges (fewer
+    vertices), PN placement (new positions), flips (judged on the final positions).
+    Returns the supermesh and the ``meta`` entries that report them."""
+    from growmorph.errors import check_choice
+
+    from .feature_edges import APPROXIMATE
+
+    check_choice("approximate", approximate, APPROXIMATE)
+    meta = {"exact": ("source", "target"), "pn_triangles": bool(pn)}
+    fixed = None
+    if feature_angle is not None:
+        from .feature_edges import keep_feature_edges
+
+        sm, report = keep_feature_edges(sm, A, B, feature_angle, approximate)
+        meta["adaptive"] = report._replace(fixed=None, vertices=None)
+        meta["exact"] = ("source",) if approximate == "target" else ()
+        fixed = report.fixed
+    if pn:
+        from .pn_triangles import input_vertex_normals, pn_points
+
+        moved = {}
+        for name, mesh, (V, F), vf, vb in (
+                ("source", source, A, sm.vertex_source_face, sm.vertex_source_bary),
+                ("target", target, B, sm.vertex_target_face, sm.vertex_target_bary)):
+            N = input_vertex_normals(mesh, V, F)
+            moved[name] = pn_points(V[F[vf]], N[F[vf]], vb)
+        sm = sm._replace(source_points=moved["source"], target_points=moved["target"])
+        meta["exact"] = ()  # on the PN surfaces, not on the flat inputs
+    if flips:
+        from .edge_flips import flip_auxiliary_edges
+
+        sm, report = flip_auxiliary_edges(sm, fixed=fixed)
+        meta["flips"] = report
+    return sm, meta
 
 
 def _corner_on(sm, values, source):

@@ -1221,7 +1221,7 @@ def _split_boundary(V, F, loop, own, inserts):
         for t in tris[1:]:
             F2.append(t)
             origin.append(fi)
-    V2 = np.concatenate([V, np.array(pts).reshape(-1, 3)])
+    V2 = np.concatenate([V, np.array(pts).reshape(-1, V.shape[1])])
     ci = np.concatenate([np.repeat(np.arange(n)[:, None], 3, axis=1),
                          np.array(comb_ids, np.int64).reshape(-1, 3)])
     cw = np.concatenate([np.tile([1.0, 0.0, 0.0], (n, 1)), np.array(comb_w).reshape(-1, 3)])
