@@ -470,7 +470,9 @@ def cmd_mesh(args):
     if args.anchor is not None:
         _check_anchor(args.anchor, (da, db), inputs)
     try:
-        m = mesh3d.morph(a, b, anchor=args.anchor, weights=args.weights)
+        m = mesh3d.morph(a, b, anchor=args.anchor, weights=args.weights,
+                         pn_triangles=args.pn, flip_edges=args.flip,
+                         feature_angle=args.feature_angle, approximate=args.approximate)
     except mesh3d.ParametrizationError as err:
         hint = "; try --weights mean-value" if args.weights == "harmonic" else ""
         raise mesh3d.ParametrizationError(f"{args.source} and {args.target}: {err}{hint}") \
@@ -645,6 +647,16 @@ def _parser():
                         "that best matches the boundaries)")
     p.add_argument("--weights", default="mean-value", choices=MESH_WEIGHTS,
                    help="weights of the planar parametrisations (default mean-value)")
+    p.add_argument("--pn", action="store_true",
+                   help="place new vertices on PN triangles of the input faces (curved)")
+    p.add_argument("--flip", action="store_true",
+                   help="flip auxiliary edges to raise the smallest angles (tiling stays exact)")
+    p.add_argument("--feature-angle", type=_checked(opt.number, "feature-angle", 0.0, 180.0),
+                   default=None, metavar="DEG",
+                   help="insert exactly only the input edges sharper than DEG degrees "
+                        "(a smaller supermesh, the other input approximated)")
+    p.add_argument("--approximate", choices=("target", "both"), default="target",
+                   help="with --feature-angle: which input may be approximated (default target)")
     p.add_argument("--frames", type=_checked(opt.whole, "frames", 2, 1000), default=21,
                    help="frames of the GIF, 2..1000 (default 21)")
     p.add_argument("--duration", type=_checked(opt.number, "duration", 0.0, above=True),

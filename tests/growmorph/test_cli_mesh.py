@@ -88,6 +88,18 @@ def test_anchor_and_weights(discs, tmp_path, capsys):
         assert len(trimesh.load(str(out), process=False).faces) > 0
 
 
+def test_supermesh_quality_options_reach_the_morph(discs, tmp_path, capsys):
+    a, b, _, _ = discs
+    plain, fewer = tmp_path / "plain.obj", tmp_path / "fewer.obj"
+    assert main(["mesh", str(a), str(b), "--frame", "0", str(plain)]) == 0
+    assert main(["mesh", str(a), str(b), "--pn", "--flip", "--feature-angle", "10",
+                 "--approximate", "both", "--frame", "0", str(fewer)]) == 0, \
+        capsys.readouterr().err
+    n_plain = len(trimesh.load(str(plain), process=False).faces)
+    n_fewer = len(trimesh.load(str(fewer), process=False).faces)
+    assert 0 < n_fewer < n_plain  # feature edges only: a smaller supermesh
+
+
 def test_the_weights_are_mesh3d_s():
     from mesh3d.parametrization import WEIGHTS
 
@@ -152,6 +164,8 @@ def test_outputs_are_checked_before_the_work(discs, tmp_path, capsys):
     (["--weights", "cotan", "--frame", "0", "x.obj"], "invalid choice"),
     (["--frames", "1", "--gif", "x.gif"], "2 to 1000"),
     (["--duration", "0", "--gif", "x.gif"], "> 0"),
+    (["--feature-angle", "200", "--frame", "0", "x.obj"], "feature-angle"),
+    (["--approximate", "source", "--frame", "0", "x.obj"], "invalid choice"),
 ])
 def test_bad_options_are_usage_errors(discs, extra, message, capsys):
     a, b, _, _ = discs
