@@ -223,3 +223,169 @@ def test_the_fallback_seed_is_a_triangle_on_a_longest_edge_inside_the_ring():
     assert Polygon(ring).covers(Polygon(tri)) and Polygon(tri).area > 0
     # the longest edges first: the bottom (or the left side, as long)
     assert np.hypot(*(tri[1] - tri[0])) == pytest.approx(10.0)
+
+
+# -- the pieces of the construction, with known answers --------------------------------------
+
+def brute_kernel(ring):
+    """The kernel by clipping a big box with the inner half-plane of every edge
+    (Sutherland-Hodgman), independently of the code under test."""
+    big = 10 * np.abs(ring).max() + 10
+    poly = [np.array(p, float) for p in [(-big, -big), (big, -big), (big, big), (-big, big)]]
+    for a, b in zip(ring, np.roll(ring, -1, axis=0)):
+        d = b - a
+        side = [d[0] * (p - a)[1] - d[1] * (p - a)[0] for p in poly]
+        out = []
+        for k in range(len(poly)):
+            p, q, sp, sq = poly[k], poly[(k + 1) % len(poly)], side[k], side[(k + 1) % len(poly)]
+            if sp >= 0:
+                out.append(p)
+            if (sp >= 0) != (sq >= 0):
+                out.append(p + (q - p) * (sp / (sp - sq)))
+        poly = out
+        if len(poly) < 3:
+            return Polygon()
+    return Polygon(poly)
+
+
+@pytest.mark.parametrize("ring, star", [
+    (np.array([[0, 0], [4, 0], [4, 1], [1, 1], [1, 4], [0, 4]], float), True),  # an L
+    (np.array([[0, 0], [3, 0], [3, 3], [2, 3], [2, 1], [1, 1], [1, 3], [0, 3]], float), False),
+    (np.array([[0, 0], [2, 0], [2, 2], [0, 2]], float), True),
+])
+def test_the_kernel_pole_is_in_the_kernel_or_there_is_none(ring, star):
+    from growmorph.core_increment.compound import _kernel_pole
+
+    p = _kernel_pole(ring, 6.0)
+    kernel = brute_kernel(ring)
+    assert (p is not None) == star == (kernel.area > 1e-9)
+    if star:
+        assert kernel.buffer(1e-9).contains(shapely.Point(p))
+
+
+@settings(max_examples=40, deadline=None)
+@given(overlapping_polygons(wobble=True))
+def test_the_kernel_pole_agrees_with_a_brute_force_kernel(pair):
+    from growmorph.core_increment.compound import _kernel_pole
+    from growmorph.geometry import as_ring
+
+    ring = as_ring(pair[0])
+    kernel = brute_kernel(ring)
+    p = _kernel_pole(ring, 3.0)
+    if kernel.area > 1e-6:
+        assert p is not None and kernel.buffer(1e-9).contains(shapely.Point(p))
+        # far from the kernel's outline: polylabel's pole to its tolerance
+        assert kernel.exterior.distance(shapely.Point(p)) >= 0.5 * kernel.area / kernel.length
+    if p is not None:
+        assert kernel.buffer(1e-9).contains(shapely.Point(p))
+
+
+def test_the_fallback_seed_is_this_triangle_for_a_square():
+    from growmorph.core_increment.compound import _edge_triangle
+
+    ring = np.array([[0, 0], [2, 0], [2, 2], [0, 2]], float)
+    tri = _edge_triangle(ring, Polygon(ring))
+    np.testing.assert_array_equal(tri, [[0, 0], [2, 0], [1, 1]])  # half the edge high
+
+
+def test_a_ring_whose_octagon_seed_is_not_certified_withers_into_the_triangle(monkeypatch):
+    import growmorph.core_increment as ci
+
+    real = ci.core_increment
+
+    def geodesic_never_certifies(a, b, method="auto", **kw):
+        m = real(a, b, method=method, **kw)
+        if method == "geodesic":
+            m.meta["certified"] = False
+        return m
+
+    monkeypatch.setattr(ci, "core_increment", geodesic_never_certifies)
+    u = Polygon([(0, 0), (3, 0), (3, 3), (2, 3), (2, 1), (1, 1), (1, 3), (0, 3)])
+    a = MultiPolygon([box(10, 0, 12, 2), u])
+    b = box(10.5, 0.5, 12.5, 2.5)
+    m = real(a, b, method="geodesic")
+    lone = next(p for p in m.meta["ring_plan"] if p.target is None)
+    assert lone.motion == "seed" and lone.morph.meta["options"]["method"] == "auto"
+    tri = lone.morph.target
+    assert len(tri) == 3 and np.allclose(lone.point, tri.mean(axis=0))
+    assert exact_ends(m, a, b) and invalid_times(m) == []
+
+
+def test_plans_number_the_input_rings_as_source_rings_slices_them():
+    a = MultiPolygon([SQUARE_WITH_HOLE, affinity.translate(SQUARE_WITH_HOLE, 10, 0)])
+    b = MultiPolygon([affinity.translate(SQUARE_WITH_HOLE, 0.5, 0),
+                      affinity.translate(box(0, 0, 4, 4), 10.5, 0)])
+    m = growmorph.morph(a, b, method="geodesic")
+    assert m.meta["source_rings"] == ((0, 4), (4, 8), (8, 12), (12, 16))
+    assert m.meta["target_rings"] == ((0, 4), (4, 8), (8, 12))
+    rings_a = [np.asarray(r.coords)[:-1] for p in a.geoms for r in (p.exterior, *p.interiors)]
+    for plan in m.meta["ring_plan"]:
+        if plan.source is not None:  # the plan's ring index is that ring of the input
+            lo, hi = m.meta["source_rings"][plan.source]
+            ring = m.source[lo:hi]
+            want = Polygon(rings_a[plan.source])
+            assert Polygon(ring).symmetric_difference(want).area < 1e-9
+    kinds = sorted((p.kind, p.source, p.target) for p in m.meta["ring_plan"])
+    assert ("hole", 3, None) in kinds  # the second piece's hole closes: b's piece has none
+    assert exact_ends(m, a, b) and invalid_times(m) == []
+
+
+def test_a_piece_in_nested_holes_belongs_to_the_smallest_hole_around_it():
+    from growmorph.core_increment.compound import _forest
+    from growmorph.shapes import as_polygons
+
+    rings = box(0, 0, 20, 20).difference(box(2, 2, 18, 18)).union(
+        box(4, 4, 16, 16).difference(box(6, 6, 14, 14))).union(box(9, 9, 11, 11))
+    roots = _forest(as_polygons(rings))
+    assert len(roots) == 1 and [c.hole for c in roots[0].children] == [True]
+    inner = roots[0].children[0].children
+    assert len(inner) == 1 and not inner[0].hole and inner[0].depth == 2
+    dot = inner[0].children[0].children
+    assert len(dot) == 1 and dot[0].depth == 4 and Polygon(dot[0].ring).area == 4.0
+
+
+def test_rings_pair_by_the_largest_shared_area():
+    from growmorph.core_increment.compound import _Node, _pairs
+
+    def node(*xy):
+        return _Node(np.array(box(*xy).exterior.coords)[:-1][::-1], False, 0)
+
+    a = [node(0, 0, 4, 4), node(4, 0, 8, 4)]
+    b = [node(1, 0, 5, 4), node(5, 0, 9, 4)]  # shared: a0-b0 12, a1-b0 4, a1-b1 12
+    assert _pairs(a, b, None, 10.0) == [(0, 0), (1, 1)]
+    assert _pairs(a, [node(20, 0, 24, 4)], None, 10.0) == []  # no overlap: no pair
+    assert _pairs([], b, None, 10.0) == [] and _pairs(a, [], None, 10.0) == []
+
+
+@pytest.mark.parametrize("value, want", [(None, None), (False, None), (0.5, 0.5), (2, 2.0)])
+def test_resample_lengths(value, want):
+    from growmorph.core_increment.compound import resample_length
+
+    assert resample_length(value, [np.zeros((3, 2))]) == want
+
+
+def test_resample_auto_is_the_mean_edge_and_bad_values_say_so():
+    from growmorph.core_increment.compound import resample_length
+
+    sq = np.array([[0, 0], [2, 0], [2, 2], [0, 2]], float)
+    tri = np.array([[0, 0], [3, 0], [0, 4]], float)
+    assert resample_length("auto", [sq, tri]) == pytest.approx((8 + 12) / 7)
+    for bad in ("fine", "0.25", object()):
+        with pytest.raises(InvalidOptionError, match="resample"):
+            resample_length(bad, [sq])
+
+
+def test_options_reach_every_pair_and_are_recorded():
+    m = growmorph.morph(O_SHAPE, BAR, method="projection", projection_steps=2,
+                        resample=0.5, timing="arc", interpolation="cubic")
+    assert m.meta["options"] == {"method": "projection", "projection_steps": 2,
+                                 "resample": 0.5, "timing": "arc",
+                                 "interpolation": "cubic", "schedule": None}
+    assert m.interpolation == "cubic" and m.meta["schedule"] == "sequential"
+    pair = next(p for p in m.meta["ring_plan"] if p.motion == "core-increment")
+    assert set(pair.morph.meta["part_methods"].values()) == {"projection-2"}
+    assert pair.morph.meta["options"]["timing"] == "arc"
+    for lo, hi in m.meta["source_rings"]:  # every input ring subdivided to edges <= 0.5
+        ring = m.source[lo:hi]
+        assert np.hypot(*np.diff(np.vstack([ring, ring[:1]]), axis=0).T).max() <= 0.5 + 1e-12
+    assert exact_ends(m, O_SHAPE, BAR)
