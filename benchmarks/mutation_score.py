@@ -10,6 +10,7 @@ Usage::
     python benchmarks/mutation_score.py                 # every module below (long: hours)
     python benchmarks/mutation_score.py certificate geodesic --children 2
     python benchmarks/mutation_score.py certificate --show   # also list the survivors
+    python benchmarks/mutation_score.py growing --tests tests/growmorph/test_growing.py
 
 A run of ``certificate`` takes about ten minutes on two busy cores.
 """
@@ -17,6 +18,7 @@ A run of ``certificate`` takes about ten minutes on two busy cores.
 import argparse
 import json
 import re
+import resource
 import shutil
 import subprocess
 import sys
@@ -28,22 +30,30 @@ REPO = Path(__file__).resolve().parents[1]
 
 #: module name -> (file to mutate, tests that exercise it)
 MODULES = {
+    "compound": ("growmorph/core_increment/compound.py", ["tests/growmorph/test_compound.py"]),
     "certificate": ("growmorph/certificate.py", ["tests/growmorph/test_certificate.py",
+                                                  "tests/growmorph/test_certificate_rings.py",
                                                   "tests/growmorph/study/test_study.py"]),
     "geodesic": ("growmorph/core_increment/geodesic.py", ["tests/growmorph/test_geodesic.py"]),
     "auto": ("growmorph/core_increment/auto.py", ["tests/growmorph/test_certificate.py",
                                                   "tests/growmorph/test_core_increment.py"]),
     "decompose": ("growmorph/core_increment/decomposition.py",
-                  ["tests/growmorph/test_decompose.py", "tests/growmorph/test_core_increment.py"]),
-    "growing": ("growmorph/core_increment/growing.py", ["tests/growmorph/test_growing.py"]),
-    "merge": ("growmorph/core_increment/merger.py", ["tests/growmorph/test_merge.py",
-                                                    "tests/growmorph/test_core_increment.py"]),
+                  ["tests/growmorph/test_decompose.py",
+                   "tests/growmorph/test_decomposition_known.py",
+                   "tests/growmorph/test_core_increment.py"]),
+    "growing": ("growmorph/core_increment/growing.py",
+                ["tests/growmorph/test_growing.py", "tests/growmorph/test_growing_known.py",
+                 "tests/growmorph/test_core_increment.py"]),
+    "merge": ("growmorph/core_increment/merger.py",
+              ["tests/growmorph/test_merge.py", "tests/growmorph/test_merger_known.py",
+               "tests/growmorph/test_core_increment.py"]),
     "geometry": ("growmorph/geometry.py", ["tests/growmorph/test_geometry.py",
                                            "tests/growmorph/test_certificate.py",
                                            "tests/growmorph/test_shapes.py",
                                            "tests/growmorph/baselines"]),
     "metrics": ("growmorph/study/metrics.py", ["tests/growmorph/study"]),
-    "svg_in": ("growmorph/io/svg_in.py", ["tests/growmorph/io/test_svg_in.py"]),
+    "svg_in": ("growmorph/io/svg_in.py", ["tests/growmorph/io/test_svg_in.py",
+                                          "tests/growmorph/io/test_svg_in_known.py"]),
 }
 
 
@@ -60,8 +70,31 @@ def narrowed_config(text: str, module: str, tests) -> str:
     return text.rstrip() + "\n\n" + block
 
 
-def score(name: str, children: int, show: bool) -> dict:
-    module, tests = MODULES[name]
+def print_survivors(work: Path) -> None:
+    """Print each surviving mutant of the run in ``work`` as a diff against the code."""
+    res = subprocess.run(["mutmut", "results"], cwd=work, capture_output=True, text=True)
+    names = [line.split(":")[0].strip() for line in res.stdout.splitlines()
+             if line.strip().endswith(": survived")]
+    for mutant in names:
+        diff = subprocess.run(["mutmut", "show", mutant], cwd=work, capture_output=True,
+                              text=True)
+        print(f"--- {mutant}\n{diff.stdout.strip()}\n", flush=True)
+
+
+def _limit_memory(gigabytes: float) -> None:
+    """Cap the address space of mutmut and of every mutant it forks.
+
+    A mutant that turns a loop endless while it appends (the merge walk, say)
+    grows by gigabytes a minute, long before mutmut's timeout; with the cap it
+    dies of a MemoryError instead, which counts as killed, like a timeout.
+    """
+    limit = int(gigabytes * 2**30)
+    resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+
+
+def score(name: str, children: int, show: bool, tests=None, memory_gb: float = 3.0) -> dict:
+    module, default_tests = MODULES[name]
+    tests = tests or default_tests
     with tempfile.TemporaryDirectory(prefix="growmorph-mutation-") as tmp:
         work = Path(tmp) / "repo"
         shutil.copytree(REPO, work, ignore=shutil.ignore_patterns(".git", "mutants", "out",
@@ -70,15 +103,15 @@ def score(name: str, children: int, show: bool) -> dict:
         cfg.write_text(narrowed_config(cfg.read_text(), module, tests))
         t0 = time.perf_counter()
         subprocess.run(["mutmut", "run", "--max-children", str(children)], cwd=work,
-                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False)
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False,
+                       preexec_fn=lambda: _limit_memory(memory_gb))
         seconds = time.perf_counter() - t0
         subprocess.run(["mutmut", "export-cicd-stats"], cwd=work, stdout=subprocess.DEVNULL,
                        stderr=subprocess.DEVNULL, check=False)
         stats_file = work / "mutants" / "mutmut-cicd-stats.json"
         stats = json.loads(stats_file.read_text()) if stats_file.exists() else {}
         if show:
-            res = subprocess.run(["mutmut", "results"], cwd=work, capture_output=True, text=True)
-            print(res.stdout)
+            print_survivors(work)
     stats["seconds"] = seconds
     return stats
 
@@ -88,13 +121,18 @@ def main(argv=None):
     ap.add_argument("modules", nargs="*", default=list(MODULES), choices=list(MODULES))
     ap.add_argument("--children", type=int, default=2, help="mutants tested at once")
     ap.add_argument("--show", action="store_true", help="list the surviving mutants")
+    ap.add_argument("--memory", type=float, default=3.0, metavar="GB",
+                    help="address space allowed to each mutant (default 3 GB)")
+    ap.add_argument("--tests", nargs="+", metavar="PATH",
+                    help="run these tests instead of the module's own (e.g. to score an "
+                         "older test set)")
     args = ap.parse_args(argv)
     if shutil.which("mutmut") is None:
         sys.exit("mutmut is not installed: pip install mutmut")
     print(f"{'module':<12} {'mutants':>8} {'killed':>8} {'survived':>9} {'timeout':>8} "
           f"{'score':>7} {'minutes':>8}")
     for name in args.modules:
-        s = score(name, args.children, args.show)
+        s = score(name, args.children, args.show, args.tests, args.memory)
         total = s.get("total", 0)
         killed = s.get("killed", 0) + s.get("timeout", 0)
         pct = 100.0 * killed / total if total else float("nan")

@@ -281,3 +281,65 @@ def test_arc_parameters_known_answer():
     np.testing.assert_allclose(arc_parameters(square()), [0, 0.25, 0.5, 0.75])
     np.testing.assert_allclose(arc_parameters([[0, 0], [4, 0], [4, 1], [0, 1]]),
                                [0, 0.4, 0.5, 0.9])
+
+
+def test_messages_name_the_shape_by_default():
+    with pytest.raises(InvalidShapeError, match=r"^shape: a polygon needs at least 3 distinct"):
+        as_ring([[0, 0], [1, 0]])
+
+
+def test_as_ring_judges_thinness_by_the_shapes_own_size_not_its_place():
+    # 1 x 2e-9, away from the origin: thin, not flat. (Much further out the
+    # shoelace sum of signed_area loses such a thin area to rounding.)
+    thin = np.array([[0, 0], [1, 0], [1, 2e-9], [0, 2e-9]]) + 1e3
+    assert len(as_ring(thin)) == 4
+
+
+@pytest.mark.parametrize("mirror", [1.0, -1.0])
+def test_a_slanted_t_touches_and_does_not_cross(mirror):
+    # the stem (1, 1)-(4, 0) ends on the bar (6, 0)-(2, 0), and the next edge
+    # leaves on the stem's side: touching only, whichever way the ring runs
+    # and on whichever side of the bar the stem stands
+    ring = np.array([[1, 1], [4, 0], [5, 2], [6, 0], [2, 0]], float) * [1.0, mirror]
+    assert proper_crossings(ring) == 0
+    assert proper_crossings(ring[::-1]) == 0
+    # with the stem's end pushed through, the stem and the next edge cross the bar
+    crossing = ring.copy()
+    crossing[1] = [4, -0.1 * mirror]
+    assert proper_crossings(crossing) == 2 and proper_crossings(crossing[::-1]) == 2
+
+
+def test_crossing_frames_of_integer_frames():
+    eight = [[0, 0], [2, 2], [2, 0], [0, 2]]
+    out = crossing_frames([eight, eight, eight])
+    assert out.dtype == np.int64 and out.tolist() == [0, 1, 0]
+    assert crossing_frames([eight, eight]).dtype == np.int64
+
+
+def test_box_pairs_of_no_boxes():
+    from growmorph.geometry import box_pairs
+
+    none = np.empty((0, 2))
+    some = np.array([[0.0, 0.0]])
+    for i, j in (box_pairs(none, none, some, some + 1), box_pairs(some, some + 1, none, none)):
+        assert i.shape == (0,) and j.shape == (0,)
+        assert i.dtype == np.int64 and j.dtype == np.int64
+
+
+def test_subdivide_to_compares_piece_lengths_across_edges():
+    from growmorph.geometry import subdivide_to
+
+    # sides 1 and 0.7: the first split of a short side (0.35) comes before the
+    # second of a long one (1/3), so four new vertices halve every side
+    rect = np.array([[0, 0], [1, 0], [1, 0.7], [0, 0.7]])
+    np.testing.assert_allclose(subdivide_to(rect, 8), [[0, 0], [0.5, 0], [1, 0], [1, 0.35],
+                                                       [1, 0.7], [0.5, 0.7], [0, 0.7],
+                                                       [0, 0.35]])
+    # one new vertex: the middle of the longest side (the hypotenuse)
+    tri = np.array([[0, 0], [4, 0], [0, 3]], float)
+    np.testing.assert_allclose(subdivide_to(tri, 4), [[0, 0], [4, 0], [2, 1.5], [0, 3]])
+    np.testing.assert_array_equal(subdivide_to(tri, 3), tri)
+    # sides 4 and 3, four new vertices: every side once (2 and 1.5 beat 4/3)
+    box = np.array([[0, 0], [4, 0], [4, 3], [0, 3]], float)
+    np.testing.assert_allclose(subdivide_to(box, 8), [[0, 0], [2, 0], [4, 0], [4, 1.5],
+                                                      [4, 3], [2, 3], [0, 3], [0, 1.5]])
