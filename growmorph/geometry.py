@@ -27,8 +27,13 @@ __all__ = [
 
 
 def signed_area(ring) -> float:
-    """Shoelace area: positive for a counter-clockwise ring."""
+    """Shoelace area: positive for a counter-clockwise ring.
+
+    Taken about the first vertex: the products of coordinates far from the
+    origin would otherwise lose the area of a small or thin shape to rounding.
+    """
     p = np.asarray(ring, dtype=np.float64)
+    p = p - p[0]
     x, y = p[:, 0], p[:, 1]
     return 0.5 * float(np.dot(x[:-1], y[1:]) - np.dot(y[:-1], x[1:]) + x[-1] * y[0] - y[-1] * x[0])
 

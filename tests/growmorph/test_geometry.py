@@ -343,3 +343,11 @@ def test_subdivide_to_compares_piece_lengths_across_edges():
     box = np.array([[0, 0], [4, 0], [4, 3], [0, 3]], float)
     np.testing.assert_allclose(subdivide_to(box, 8), [[0, 0], [2, 0], [4, 0], [4, 1.5],
                                                       [4, 3], [2, 3], [0, 3], [0, 1.5]])
+
+
+def test_signed_area_far_from_the_origin_keeps_a_thin_shape():
+    from growmorph.geometry import signed_area
+
+    thin = np.array([[0, 0], [1, 0], [1, 1e-8], [0, 1e-8]]) + 1e5
+    assert signed_area(thin) == pytest.approx(1e-8, rel=1e-3)  # 1e5 + 1e-8 rounds a little
+    assert len(as_ring(thin)) == 4  # not "zero area"

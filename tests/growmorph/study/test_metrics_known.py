@@ -346,3 +346,12 @@ def test_growth_containment_is_relative_to_the_core_area():
     m.meta["decomposition"].core = box(0, 0, 2, 2)
     c = M.growth_containment(m, 3)
     assert c["core_covered"] == pytest.approx(0.5) and c["vanish_monotonic"] is False
+
+
+def test_a_translation_far_from_the_origin_keeps_its_area_constant():
+    import growmorph
+    from growmorph.study import metrics
+
+    sq = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float) + 30.0
+    m = growmorph.morph(sq, sq + [0.5, 0.2], method="linear")
+    assert metrics.area_curve(m)["monotonic"]
