@@ -24,7 +24,7 @@ import numpy as np
 
 from .predicates import orient2d
 
-__all__ = ["FlipReport", "flip_auxiliary_edges", "min_angles"]
+__all__ = ["FlipReport", "flip_auxiliary_edges", "interior_edges", "min_angles"]
 
 
 class FlipReport(NamedTuple):
@@ -58,7 +58,7 @@ def min_angles(points, faces):
     return out
 
 
-def _interior_edges(faces):
+def interior_edges(faces):
     """Interior edges as face pairs: (f, k_f, g, k_g), edge k of f is faces[f, k] -> [f, k + 1]."""
     n = int(faces.max()) + 1
     u = faces.ravel()
@@ -117,7 +117,7 @@ def flip_auxiliary_edges(sm, fixed=None, max_rounds=200):
     flips = rounds = 0
     auxiliary = None
     while rounds < max_rounds:
-        f, kf, g, kg = _interior_edges(faces)
+        f, kf, g, kg = interior_edges(faces)
         ok = (fs[f] == fs[g]) & (ft[f] == ft[g])
         u, w = faces[f, kf], faces[f, (kf + 1) % 3]
         if fixed_keys is not None:

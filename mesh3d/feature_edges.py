@@ -36,6 +36,7 @@ import numpy as np
 
 from growmorph.errors import InvalidOptionError, check_choice
 
+from .edge_flips import interior_edges
 from .vertex_removal import remove_vertices
 
 __all__ = ["APPROXIMATE", "AdaptiveReport", "dihedral_angles", "drop_artificial_vertices",
@@ -84,15 +85,8 @@ def dihedral_angles(N, f, g):
 
 def _edge_faces(faces):
     """Interior edges: vertex pairs (u, w) and the faces on their two sides."""
-    n = int(faces.max()) + 1
-    u = faces.ravel()
-    w = np.roll(faces, -1, axis=1).ravel()
-    key = np.minimum(u, w) * n + np.maximum(u, w)
-    order = np.argsort(key, kind="stable")
-    ks = key[order]
-    same = np.nonzero(ks[1:] == ks[:-1])[0]
-    h0, h1 = order[same], order[same + 1]
-    return u[h0], w[h0], h0 // 3, h1 // 3
+    f, kf, g, _ = interior_edges(faces)
+    return faces[f, kf], faces[f, (kf + 1) % 3], f, g
 
 
 def _classify(sm, kept_a, kept_b, u, w):
