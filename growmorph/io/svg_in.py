@@ -220,7 +220,7 @@ class SvgShape:
                     f"{self.name} has {len(self.subpaths)} subpaths ({listing}) and draws "
                     f"{describe(self.region)}; one ring is wanted here: pick a subpath with "
                     "subpath=K (--source-subpath K / --target-subpath K on the command line), "
-                    "or read the whole shape with read_geometry (--method linear morphs "
+                    "or read the whole shape with read_geometry (every method morphs "
                     "shapes with holes)"
                 )
             subpath = 0
@@ -348,6 +348,11 @@ def _crossing_point(ring):
     """Where a closed outline (y-up) first crosses itself, or None if it is simple."""
     ring = np.asarray(ring, dtype=np.float64)
     if len(ring) < 3 or not np.isfinite(ring).all():
+        return None
+    centred = ring - ring.mean(axis=0)
+    span = np.ptp(ring, axis=0)
+    if np.linalg.svd(centred, compute_uv=False)[-1] <= TOL.length * np.sqrt(
+            float(span @ span) * len(ring)):  # all on a line: as_ring says "zero area"
         return None
     reason = shapely.is_valid_reason(Polygon(ring))
     if not reason.startswith(("Self-intersection", "Ring Self-intersection")):
@@ -886,7 +891,7 @@ def _simple(region, what, shape):
     raise UnsupportedShapeError(
         f"{what} draw{'s' if shape is not None else ''} {describe(region)}; one ring is "
         "wanted here: pick one shape with #id or #index, or read the whole with "
-        "read_geometry (--method linear morphs shapes with holes and several pieces)")
+        "read_geometry (every method morphs shapes with holes and several pieces)")
 
 
 def read_input(source, tolerance: float = TOLERANCE):

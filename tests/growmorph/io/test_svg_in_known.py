@@ -65,7 +65,7 @@ def test_ring_messages():
             "p has 2 subpaths (0: 4 vertices, 1: 3 vertices, open) and draws 2 pieces; one ring "
             "is wanted here: pick a subpath with subpath=K (--source-subpath K / "
             "--target-subpath K on the command line), or read the whole shape with "
-            "read_geometry (--method linear morphs shapes with holes)")):
+            "read_geometry (every method morphs shapes with holes)")):
         read_shape(two, "p")
     with pytest.raises(SvgError, match=exactly("p has no subpath 2 (it has 2)")):
         read_shape(two, "p", subpath=2)
@@ -92,7 +92,7 @@ def test_an_outline_touching_itself_is_reported_where_it_touches():
 def test_a_stroked_ring_is_not_one_ring():
     with pytest.raises(UnsupportedShapeError, match=exactly(
             "circle[0] draws 1 piece with 1 hole; one ring is wanted here: pick one shape with "
-            "#id or #index, or read the whole with read_geometry (--method linear morphs "
+            "#id or #index, or read the whole with read_geometry (every method morphs "
             "shapes with holes and several pieces)")):
         read_shape(svg('<circle r="5" fill="none" stroke="red"/>'))
 

@@ -1,5 +1,6 @@
 """Slivers of no width that a file's union leaves are not shapes (svg_in.read_geometry)."""
 
+import numpy as np
 import pytest
 
 import growmorph
@@ -32,3 +33,17 @@ def test_a_file_of_slivers_only_says_so():
 def test_a_thin_but_real_piece_is_kept():
     g = read_geometry(SVG.format(SQUARE + " M6 0L9 0L9 0.01L6 0.01Z"))
     assert g.geom_type == "MultiPolygon" and len(g.geoms) == 2
+
+
+def test_an_outline_on_a_line_is_zero_area_not_a_crossing():
+    from growmorph.errors import InvalidShapeError
+    from growmorph.io.svg_in import read_shape
+
+    svg = '<svg xmlns="http://www.w3.org/2000/svg"><polygon points="0,0 1,1 2,2"/></svg>'
+    with pytest.raises((InvalidShapeError, SvgError), match="zero area|no drawn shape") as err:
+        read_shape(svg)  # it fills nothing
+    assert "crosses itself" not in str(err.value)
+    from growmorph.io.svg_in import _crossing_point
+
+    assert _crossing_point(np.array([[0, 0], [1, -1], [2, -2]], float)) is None
+    assert _crossing_point(np.array([[0, 0], [2, 2], [2, 0], [0, 2]], float)) == (1.0, 1.0)
