@@ -213,13 +213,14 @@ def _truncated(vp: VertexPaths, stop: float):
     return times, points, counts
 
 
-def _collapse(ring, scale, options):
-    """Growing paths of a ring from one point: (block in ring order, point, motion, morph)."""
+def _collapse(ring, scale, options, vanish: bool):
+    """Paths of a ring into one point (``vanish``) or out of it: (block in ring order,
+    point, motion, morph)."""
     point = _kernel_pole(ring, scale)
     if point is not None:
         pts = np.stack([np.repeat(point[None], len(ring), 0), ring], axis=1)
         g = GrowthPaths(pts, np.full(len(ring), 2, np.int64))
-        return block_times(g, "steps", False, (0.0, 1.0)), point, "homothety", None
+        return block_times(g, "steps", vanish, (0.0, 1.0)), point, "homothety", None
     from . import core_increment
 
     # Not star-shaped: wither into a small octagon about the pole (one shape
@@ -251,7 +252,7 @@ def _collapse(ring, scale, options):
     past = np.arange(k + 1)[None, :] >= c[:, None]
     times[past], points[past] = 1.0, point
     vanishing = (times, points, c + 1)
-    return _reversed_block(vanishing), point, "seed", m
+    return (vanishing if vanish else _reversed_block(vanishing)), point, "seed", m
 
 
 def _edge_triangle(ring, poly):
@@ -310,9 +311,7 @@ class _Builder:
 
     def unpaired(self, node: _Node, vanish: bool):
         """Collapse a ring and everything inside it (source) or grow them (target)."""
-        block, point, motion, m = _collapse(node.ring, self.scale, self.options)
-        if vanish:
-            block = _reversed_block(block)
+        block, point, motion, m = _collapse(node.ring, self.scale, self.options, vanish)
         self.rings.append((block, node.hole, {"vanish" if vanish else "grow"},
                            dict(kind="hole" if node.hole else "exterior", depth=node.depth,
                                 source=node.index if vanish else None,
