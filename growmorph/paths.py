@@ -145,37 +145,15 @@ class VertexPaths:
         if len(ts) > 1 and (np.diff(ts) < 0).any():
             order = np.argsort(ts, kind="stable")
             ts = ts[order]
-        i0 = self.segment_index(ts)
-        i0 += (np.arange(m) * k)[None, :]  # (T, M) into flat knots
-        start, length, p0, p1, step = self._segments()
-        # np.take gathers rows much faster than fancy indexing does
-        t0 = np.take(start, i0)
-        h = np.take(length, i0)
-        dt = ts[:, None] - t0
-        np.maximum(dt, 0.0, out=dt)  # rests before its first knot
-        np.minimum(dt, h, out=dt)  # and after its last
         if interpolation == "linear":
-            # p0 + u (p1 - p0): exact at u = 0 and for a vertex at rest; at
-            # u = 1 the end knot itself (the sum is off by rounding), so
-            # vertices resting at one point coincide to the last bit
-            u = np.ones_like(dt)  # a segment of no duration is over at once
-            np.divide(dt, h, out=u, where=h > 0)
-            end = u >= 1.0
-            if u.size < 4096:  # small: fewest numpy calls
-                out = np.take(p0.T, i0, axis=0)
-                out += np.take(step.T, i0, axis=0) * u[:, :, None]
-                np.copyto(out, np.take(p1.T, i0, axis=0), where=end[:, :, None])
-            else:
-                # large: per coordinate on contiguous (T, M) arrays, since
-                # broadcasting over a trailing axis of 2 is several times slower
-                out = np.empty((len(ts), m, self.dim))
-                for c in range(self.dim):
-                    oc = np.take(step[c], i0)
-                    oc *= u
-                    oc += np.take(p0[c], i0)
-                    np.copyto(oc, np.take(p1[c], i0), where=end)
-                    out[:, :, c] = oc
+            out = self._linear(ts)
         else:
+            i0 = self.segment_index(ts)
+            i0 += (np.arange(m) * k)[None, :]  # (T, M) into flat knots
+            start, length = self.times.ravel(), self._durations().ravel()
+            t0 = np.take(start, i0)
+            h = np.take(length, i0)
+            dt = np.clip(ts[:, None] - t0, 0.0, h)  # rests before its first knot, after its last
             with np.errstate(divide="ignore", invalid="ignore"):
                 u = np.where(h > 0, dt / h, 1.0)
             s = self._pchip_slopes().reshape(m * k, -1)
@@ -196,23 +174,106 @@ class VertexPaths:
             out = out[np.argsort(order)]
         return out
 
-    def _segments(self):
-        """Per knot (flat): segment start time, duration, start and end point, and step
-        (cached).
+    def _durations(self) -> np.ndarray:
+        """(M, K) duration of the segment starting at each knot; 0 for the last and the padding."""
+        h = np.zeros(self.times.shape)
+        h[:, :-1] = np.diff(self.times, axis=1)
+        return h
 
-        Points are coordinates first, ``(D, M*K)``, each a contiguous array;
-        the padding's segments have zero duration and end where they start.
+    def _slot_table(self):
+        """The linear motion table (cached): per path K + 1 slots of (start time, point, velocity).
+
+        Slot ``s`` of a path is its motion once ``s`` of its knots have
+        passed: slot 0 rests at the first point, slot ``s`` leaves knot
+        ``s - 1`` with the velocity of the segment that starts there, and
+        the slots from the last knot on (the padding) rest at the last point.
+        A point is ``P0 + (t - T0) * V``: exactly the knot at ``t = T0``, and
+        exactly still for a vertex at rest (V = 0), so stacked vertices with
+        shared knots coincide to the last bit. A segment of no duration is
+        never a slot anyone is on (both its knots have passed at once).
+        Points of 2D paths are stored as complex numbers, so that one gather
+        moves both coordinates.
         """
         if self._seg is None:
             m, k = self.times.shape
             d = self.dim
-            h = np.zeros((m, k))
-            h[:, :-1] = np.diff(self.times, axis=1)
-            nxt = np.concatenate([self.points[:, 1:], self.points[:, -1:]], axis=1)
-            p0 = np.ascontiguousarray(self.points.reshape(m * k, d).T)
-            p1 = np.ascontiguousarray(nxt.reshape(m * k, d).T)
-            self._seg = (self.times.ravel(), h.ravel(), p0, p1, p1 - p0)
+            h = self._durations()
+            step = np.zeros_like(self.points)
+            step[:, :-1] = np.diff(self.points, axis=1)
+            vel = np.zeros_like(step)
+            np.divide(step, h[:, :, None], out=vel, where=h[:, :, None] > 0)
+            t0 = np.concatenate([self.times[:, :1], self.times], axis=1)
+            p0 = np.concatenate([self.points[:, :1], self.points], axis=1)
+            v = np.concatenate([np.zeros((m, 1, d)), vel], axis=1)
+            if d == 2:
+                p0 = np.ascontiguousarray(p0).view(np.complex128).ravel()
+                v = np.ascontiguousarray(v).view(np.complex128).ravel()
+            else:  # coordinates first, each contiguous
+                p0 = np.ascontiguousarray(p0.reshape(m * (k + 1), d).T)
+                v = np.ascontiguousarray(v.reshape(m * (k + 1), d).T)
+            self._seg = (t0.ravel(), p0, v)
         return self._seg
+
+    def _slots(self, ts) -> np.ndarray:
+        """``(T, M)`` flat slot (see :meth:`_slot_table`) of every vertex at each sorted time.
+
+        The slot is the number of the path's knots at or before t, plus the
+        row's offset: each knot adds one from the first frame at or after
+        it on (a histogram, then a running sum down the frames, row by row:
+        ``np.cumsum`` along the first axis is several times slower).
+        """
+        m, k = self.times.shape
+        nt = len(ts)
+        base = np.arange(m) * (k + 1)
+        if m * k * nt <= 65536:  # small: one broadcast comparison is cheapest
+            return (self.times[None, :, :] <= ts[:, None, None]).sum(axis=2) + base
+        first = np.searchsorted(ts, self.times, side="left")  # (M, K) frame each knot counts from
+        hist = np.bincount((first * m + np.arange(m)[:, None]).ravel(),
+                           minlength=(nt + 1) * m)[: nt * m].reshape(nt, m)
+        hist[0] += base
+        for i in range(1, nt):
+            np.add(hist[i], hist[i - 1], out=hist[i])
+        return hist
+
+    def _linear(self, ts) -> np.ndarray:
+        """Linear evaluation at sorted times, ``(T, M, D)``.
+
+        Worked through in blocks of frames that fit in the cache, with the
+        temporaries reused: with fresh frame-sized temporaries the page
+        faults alone cost as much as the arithmetic.
+        """
+        m, k = self.times.shape
+        d = self.dim
+        t0, p0, v = self._slot_table()
+        idx = self._slots(ts)
+        nt = len(ts)
+        rows = max(1, 16384 // m)
+        dt = np.empty((min(rows, nt), m))
+        if d == 2:
+            out = np.empty((nt, m), np.complex128)
+            tmp = np.empty((min(rows, nt), m), np.complex128)
+        else:
+            out = np.empty((nt, m, d))
+            tmp = np.empty((min(rows, nt), m))
+        for a in range(0, nt, rows):
+            b = min(a + rows, nt)
+            i, dd, tt = idx[a:b], dt[: b - a], tmp[: b - a]
+            np.take(t0, i, out=dd)
+            np.subtract(ts[a:b, None], dd, out=dd)
+            if d == 2:  # both coordinates at once, as complex numbers
+                o = out[a:b]
+                np.take(v, i, out=o)
+                o *= dd
+                np.take(p0, i, out=tt)
+                o += tt
+                continue
+            for c in range(d):
+                o = out[a:b, :, c]
+                np.take(v[c], i, out=tt)
+                tt *= dd
+                np.take(p0[c], i, out=o)
+                o += tt
+        return out.view(np.float64).reshape(nt, m, 2) if d == 2 else out
 
     def _pchip_slopes(self) -> np.ndarray:
         """Fritsch-Carlson monotone slopes per knot, (M, K, D); padding gets 0."""
