@@ -86,35 +86,56 @@ class Validity(NamedTuple):
     reason: str
 
 
-def _cross(ax, ay, bx, by):
-    return ax * by - ay * bx
+def _cross(u, w):
+    """z-component of the cross product of 2D vectors given as complex numbers."""
+    return u.real * w.imag - u.imag * w.real
 
 
-def _positions(vp, rows, ts):
-    """Positions of vertices ``rows`` at times ``ts`` (pairwise), linear paths.
+def _dot(u, w):
+    return u.real * w.real + u.imag * w.imag
+
+
+def _locator(vp):
+    """``positions(rows, ts)``: places of vertices ``rows`` at times ``ts`` (pairwise).
+
+    Places are complex numbers ``x + iy``: arithmetic on them is one pass
+    where an ``(n, 2)`` array takes several.
 
     The segment of each query comes from one binary search in all inner
     knots at once, each row's shifted by twice its index (times are in
-    [0, 1]), so that rows never mix.
+    [0, 1]), so that rows never mix; the shifted knots are laid out once
+    for all the queries of one certificate.
     """
     m, k = vp.times.shape
-    times = vp.times
+    times, counts = vp.times, vp.counts
+    points = np.ascontiguousarray(vp.points).view(np.complex128)[..., 0]  # (M, K): x + iy
     if k > 2:
         q = np.arange(k - 2)[None, :]
-        inner = np.where(q < (vp.counts - 2)[:, None], times[:, 1:-1], 1.5)  # pads: past t
+        inner = np.where(q < (counts - 2)[:, None], times[:, 1:-1], 1.5)  # pads: past t
         flat = (inner + 2.0 * np.arange(m)[:, None]).ravel()  # sorted: rows in order
-        seg = np.searchsorted(flat, ts + 2.0 * rows, side="right") - rows * (k - 2)
-        seg = np.clip(seg, 0, np.maximum(vp.counts[rows] - 2, 0))
-    else:
-        seg = np.zeros(len(rows), np.int64)
-    t0 = times[rows, seg]
-    t1 = times[rows, seg + 1]
-    p0 = vp.points[rows, seg]
-    p1 = vp.points[rows, seg + 1]
-    h = t1 - t0
-    with np.errstate(divide="ignore", invalid="ignore"):
-        f = np.clip(np.where(h > 0, (ts - t0) / h, 1.0), 0.0, 1.0)
-    return p0 + f[:, None] * (p1 - p0)
+
+    def positions(rows, ts):
+        if k > 2:
+            seg = np.searchsorted(flat, ts + 2.0 * rows, side="right") - rows * (k - 2)
+            seg = np.clip(seg, 0, np.maximum(counts[rows] - 2, 0))
+        else:
+            seg = np.zeros(len(rows), np.int64)
+        t0 = times[rows, seg]
+        t1 = times[rows, seg + 1]
+        p0 = points[rows, seg]
+        p1 = points[rows, seg + 1]
+        h = t1 - t0
+        with np.errstate(divide="ignore", invalid="ignore"):
+            f = np.clip(np.where(h > 0, (ts - t0) / h, 1.0), 0.0, 1.0)
+        return p0 + f * (p1 - p0)
+
+    return positions
+
+
+def _positions_of(positions, rows_list, ts_list):
+    """``positions`` of several (rows, ts) queries in one search, split again."""
+    sizes = np.cumsum([len(r) for r in rows_list])[:-1]
+    return np.split(positions(np.concatenate(rows_list), np.concatenate(ts_list)), sizes)
 
 
 def _pieces(vp, rows_of_piece_ends, grid):
@@ -223,25 +244,16 @@ def first_crossing_time(morph, eps: float | None = None):
     grid = np.linspace(0.0, 1.0, _SLABS + 1)
     vo, v0, v1, vs = _pieces(vp, (np.arange(m),), grid)
     eo, e0, e1, es = _pieces(vp, (np.arange(m), nxt), grid)
-    pv0, pv1 = _positions(vp, vo, v0), _positions(vp, vo, v1)
-    pa0, pa1 = _positions(vp, eo, e0), _positions(vp, eo, e1)
-    pb0, pb1 = _positions(vp, nxt[eo], e0), _positions(vp, nxt[eo], e1)
-    vlo, vhi = np.minimum(pv0, pv1), np.maximum(pv0, pv1)
-    elo = np.minimum.reduce([pa0, pa1, pb0, pb1])
-    ehi = np.maximum.reduce([pa0, pa1, pb0, pb1])
+    positions = _locator(vp)
+    pv0, pv1, pa0, pa1, pb0, pb1 = _positions_of(
+        positions, [vo, vo, eo, eo, nxt[eo], nxt[eo]], [v0, v1, e0, e1, e0, e1])
+    vlo, vhi = _boxes([pv0, pv1], (3.0 * scale) * vs, 0.0)
+    elo, ehi = _boxes([pa0, pa1, pb0, pb1], (3.0 * scale) * es, eps)
     # nothing starts between two pieces that both rest, and an edge of zero
     # length (between stacked vertices) cannot be crossed properly
-    v_moves = np.any(pv0 != pv1, axis=1)
-    e_moves = np.any((pa0 != pa1) | (pb0 != pb1), axis=1)
-    e_real = np.any((pa0 != pb0) | (pa1 != pb1), axis=1)
-    vshift = (3.0 * scale) * vs
-    eshift = (3.0 * scale) * es
-    vlo[:, 0] += vshift
-    vhi[:, 0] += vshift
-    elo[:, 0] += eshift - eps
-    ehi[:, 0] += eshift + eps
-    elo[:, 1] -= eps
-    ehi[:, 1] += eps
+    v_moves = pv0 != pv1
+    e_moves = (pa0 != pa1) | (pb0 != pb1)
+    e_real = (pa0 != pb0) | (pa1 != pb1)
     found = []
     for vsel, esel in ((v_moves, e_real), (~v_moves, e_real & e_moves)):
         vi, ei = np.flatnonzero(vsel), np.flatnonzero(esel)
@@ -260,19 +272,18 @@ def first_crossing_time(morph, eps: float | None = None):
     if not len(v):
         return None
     # everything is linear on [lo, hi]: interpolate within the pieces
-    fv = np.stack([(lo - v0[iv]) / (v1[iv] - v0[iv]), (hi - v0[iv]) / (v1[iv] - v0[iv])])
-    fe = np.stack([(lo - e0[ie]) / (e1[ie] - e0[ie]), (hi - e0[ie]) / (e1[ie] - e0[ie])])
+    fv = [(x - v0[iv]) / (v1[iv] - v0[iv]) for x in (lo, hi)]
+    fe = [(x - e0[ie]) / (e1[ie] - e0[ie]) for x in (lo, hi)]
     dq, da, db = pv1 - pv0, pa1 - pa0, pb1 - pb0
-    q0, q1 = (pv0[iv] + fv[k][:, None] * dq[iv] for k in (0, 1))
-    a0, a1 = (pa0[ie] + fe[k][:, None] * da[ie] for k in (0, 1))
-    b0, b1 = (pb0[ie] + fe[k][:, None] * db[ie] for k in (0, 1))
+    q0, q1 = (pv0[iv] + f * dq[iv] for f in fv)
+    a0, a1 = (pa0[ie] + f * da[ie] for f in fe)
+    b0, b1 = (pb0[ie] + f * db[ie] for f in fe)
     # A vertex stacked on an end of the edge for the whole piece (equal to
     # the bit at both ends of it, all three linear there: equal throughout)
     # sits on the edge's end, never in its inside: no crossing starts there,
     # and such pairs are most of the candidates of growth morphs. Any
     # rounding difference keeps the pair, so this can only skip safely.
-    stacked = (((q0 == a0).all(axis=1) & (q1 == a1).all(axis=1))
-               | ((q0 == b0).all(axis=1) & (q1 == b1).all(axis=1)))
+    stacked = ((q0 == a0) & (q1 == a1)) | ((q0 == b0) & (q1 == b1))
     if stacked.any():
         live = ~stacked
         q0, q1, a0, a1, b0, b1 = q0[live], q1[live], a0[live], a1[live], b0[live], b1[live]
@@ -280,7 +291,9 @@ def first_crossing_time(morph, eps: float | None = None):
     roots, ok = _contact_roots(q0, q1, a0, a1, b0, b1, eps, scale)
     cand_t, cand_v, cand_e = [], [], []
     for r, good in zip(roots, ok):
-        idx = np.flatnonzero(good)
+        # a root at the end of a piece is the root at the start of the next
+        # pieces, which are looked at anyway (nothing starts at t = 1)
+        idx = np.flatnonzero(good & ((r < 1.0) | (hi >= 1.0)))
         cand_t.append(lo[idx] + r[idx] * (hi[idx] - lo[idx]))
         cand_v.append(v[idx])
         cand_e.append(e[idx])
@@ -292,13 +305,16 @@ def first_crossing_time(morph, eps: float | None = None):
     ce = np.concatenate(cand_e)
     order = np.lexsort((t, ce, cv))
     t, cv, ce = t[order], cv[order], ce[order]
+    # the same contact seen by two pieces or as a double root: once
+    fresh = np.concatenate([[True], (t[1:] != t[:-1]) | (cv[1:] != cv[:-1]) | (ce[1:] != ce[:-1])])
+    t, cv, ce = t[fresh], cv[fresh], ce[fresh]
     # look just after each root: half-way to the next root of the same pair,
     # or a small step if none follows soon
     same_next = np.concatenate([(cv[1:] == cv[:-1]) & (ce[1:] == ce[:-1]), [False]])
     nxt_t = np.where(same_next, np.concatenate([t[1:], [1.0]]), 1.0)
     after = np.minimum(t + np.minimum(0.5 * (nxt_t - t), 1e-6), 1.0)
     after = np.where(after <= t, np.minimum(t + 1e-9, 1.0), after)
-    crossing = _crosses_after(vp, cv, ce, after, nxt, prv, eps, scale)
+    crossing = _crosses_after(positions, cv, ce, after, nxt, prv, eps)
     if len(rings) > 1 and crossing.any():
         crossing[crossing] = _rings_open(morph, cv[crossing], ce[crossing], after[crossing])
     if not crossing.any():
@@ -326,10 +342,9 @@ def _contact_roots(q0, q1, a0, a1, b0, b1, eps, scale):
     """Roots in [0, 1] of ``cross(b - a, q - a)`` with q inside the edge."""
     e0, de = b0 - a0, (b1 - b0) - (a1 - a0)
     w0, dw = q0 - a0, (q1 - q0) - (a1 - a0)
-    c0 = _cross(e0[:, 0], e0[:, 1], w0[:, 0], w0[:, 1])
-    c1 = (_cross(e0[:, 0], e0[:, 1], dw[:, 0], dw[:, 1])
-          + _cross(de[:, 0], de[:, 1], w0[:, 0], w0[:, 1]))
-    c2 = _cross(de[:, 0], de[:, 1], dw[:, 0], dw[:, 1])
+    c0 = _cross(e0, w0)
+    c1 = _cross(e0, dw) + _cross(de, w0)
+    c2 = _cross(de, dw)
     zero = eps * scale  # cross products are lengths squared
     moving = (np.abs(c0) + np.abs(c1) + np.abs(c2)) > zero
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
@@ -345,65 +360,66 @@ def _contact_roots(q0, q1, a0, a1, b0, b1, eps, scale):
     for r in (r1, r2):
         ok = moving & np.isfinite(r) & (r >= 0) & (r <= 1) & (disc >= -zero * zero)
         rr = np.where(ok, r, 0.0)
-        et = e0 + de * rr[:, None]
-        wt = w0 + dw * rr[:, None]
-        s = (et * wt).sum(axis=1) / np.maximum((et * et).sum(axis=1), 1e-300)
+        et = e0 + de * rr
+        wt = w0 + dw * rr
+        s = _dot(et, wt) / np.maximum(_dot(et, et), 1e-300)
         ok &= (s >= -1e-9) & (s <= 1 + 1e-9)
         out.append(rr)
         oks.append(ok)
     return out, oks
 
 
-def _crosses_after(vp, v, e, ts, nxt, prv_of, eps, scale):
+def _crosses_after(positions, v, e, ts, nxt, prv_of, eps):
     """Whether an edge at vertex ``v`` properly crosses edge ``e`` at times ``ts``."""
     prv = prv_of[v]
-    a = _positions(vp, e, ts)
-    b = _positions(vp, nxt[e], ts)
+    p, q, r, a, b = _positions_of(positions, [prv, v, nxt[v], e, nxt[e]], [ts] * 5)
     out = np.zeros(len(v), bool)
-    for u, w in ((prv, v), (v, nxt[v])):
+    for (u, w), (pu, pw) in zip(((prv, v), (v, nxt[v])), ((p, q), (q, r))):
         skip = (u == e) | (u == nxt[e]) | (w == e) | (w == nxt[e])
-        p = _positions(vp, u, ts)
-        q = _positions(vp, w, ts)
-        out |= _proper(p, q, a, b, eps) & ~skip
+        out |= _proper(pu, pw, a, b, eps) & ~skip
     return out
 
 
 def _proper(p, q, a, b, eps):
     d1, d2 = q - p, b - a
-    ea = eps * np.hypot(d1[:, 0], d1[:, 1])
-    eb = eps * np.hypot(d2[:, 0], d2[:, 1])
-    o1 = _cross(d1[:, 0], d1[:, 1], (a - p)[:, 0], (a - p)[:, 1])
-    o2 = _cross(d1[:, 0], d1[:, 1], (b - p)[:, 0], (b - p)[:, 1])
-    o3 = _cross(d2[:, 0], d2[:, 1], (p - a)[:, 0], (p - a)[:, 1])
-    o4 = _cross(d2[:, 0], d2[:, 1], (q - a)[:, 0], (q - a)[:, 1])
+    ea = eps * np.abs(d1)
+    eb = eps * np.abs(d2)
+    o1 = _cross(d1, a - p)
+    o2 = _cross(d1, b - p)
+    o3 = _cross(d2, p - a)
+    o4 = _cross(d2, q - a)
     return ((((o1 > ea) & (o2 < -ea)) | ((o1 < -ea) & (o2 > ea)))
             & (((o3 > eb) & (o4 < -eb)) | ((o3 < -eb) & (o4 > eb))))
+
+
+def _boxes(corners, shift, pad):
+    """Lower and upper corners, ``(n, 2)``, of the boxes around complex points.
+
+    Each box is moved by ``shift`` in x (its time slab) and grown by ``pad``.
+    """
+    x = np.stack([c.real for c in corners])
+    y = np.stack([c.imag for c in corners])
+    lo = np.column_stack([x.min(axis=0) + shift - pad, y.min(axis=0) - pad])
+    hi = np.column_stack([x.max(axis=0) + shift + pad, y.max(axis=0) + pad])
+    return lo, hi
 
 
 def invalid_frames(frames) -> np.ndarray:
     """Whether each ``(T, M, 2)`` frame is invalid for GEOS after dropping repeats.
 
-    Repeated consecutive vertices (stacked growth vertices) are dropped
-    first; what remains must be a valid polygon: no crossing, no touching,
-    no zero-width spike.
+    Repeated consecutive vertices (stacked growth vertices) do not count;
+    what remains must be a valid polygon: no crossing, no touching, no
+    zero-width spike, at least three distinct vertices. GEOS's validity
+    test already ignores repeated consecutive vertices (its noding drops
+    zero-length segments and its too-few-points test counts distinct
+    ones), so the frames go to it as they are: the same answer on every
+    frame of the dev corpus's morphs, valid or not, in about half the time
+    of dropping the repeats first (a test pins this).
     """
     f = np.asarray(frames, dtype=np.float64)
-    t, m = f.shape[:2]
-    keep = np.any(f != np.roll(f, 1, axis=1), axis=2)  # (T, M)
-    keep[:, 0] |= ~keep.any(axis=1)  # a frame collapsed to one point keeps one vertex
-    counts = keep.sum(axis=1)
-    coords = f[keep]
-    rings = shapely.linearrings(
-        np.concatenate([coords, np.zeros((0, 2))]) if len(coords) else coords,
-        indices=np.repeat(np.arange(t), counts),
-    ) if (counts >= 3).all() else None
-    if rings is None:
-        out = counts < 3
-        ok = np.flatnonzero(~out)
-        if len(ok):
-            out[ok] = invalid_frames(f[ok])
-        return out
-    return ~shapely.is_valid(shapely.polygons(rings))
+    if f.shape[1] < 3:
+        return np.ones(f.shape[0], bool)
+    return ~shapely.is_valid(shapely.polygons(f))
 
 
 def validity(morph, frames: int = 201) -> Validity:
@@ -586,7 +602,7 @@ def _traces(ring, shape) -> bool:
     w = rolled - a
     length2 = (d * d).sum(axis=1)
     s = (w * d).sum(axis=1) / np.maximum(length2, TINY)
-    off = np.abs(_cross(d[:, 0], d[:, 1], w[:, 0], w[:, 1])) / np.sqrt(np.maximum(length2, TINY))
+    off = np.abs(d[:, 0] * w[:, 1] - d[:, 1] * w[:, 0]) / np.sqrt(np.maximum(length2, TINY))
     run = np.arange(m) - np.repeat(np.cumsum(gaps) - gaps, gaps)
     inner = run > 0
     if not inner.any():

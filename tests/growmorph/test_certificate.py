@@ -2,6 +2,9 @@
 
 import numpy as np
 import pytest
+import shapely
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
 
 import growmorph
 from growmorph import PathMorph, VertexPaths, invalid_frames, validity
@@ -202,3 +205,27 @@ def test_an_endpoint_off_the_input_by_a_little_is_not_certified():
     assert not v.certified and v.first_invalid_t == 1.0
     exact = PathMorph(sq, sq, VertexPaths(vp.times, np.stack([start, start], axis=1)), "linear")
     assert validity(exact).certified
+
+
+def test_two_distinct_points_repeated_make_an_invalid_frame():
+    line = np.array([[0, 0], [0, 0], [1, 0], [1, 0], [0, 0]], float)
+    spike_apex_twice = np.array([[0, 0], [2, 0], [3, 0], [3, 0], [2, 0], [2, 2], [0, 2]], float)
+    assert invalid_frames(np.stack([line])).tolist() == [True]
+    assert invalid_frames(np.stack([spike_apex_twice])).tolist() == [True]
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.lists(st.tuples(st.integers(0, 6), st.integers(0, 6)), min_size=3, max_size=9),
+       st.lists(st.integers(0, 8), max_size=6))
+def test_repeated_vertices_never_change_the_verdict(points, repeats):
+    # the frames go to GEOS with their repeats: it must judge them as the
+    # ring with the repeats dropped (small integer grids make touching,
+    # spikes and crossings common)
+    ring = np.array(points, float)
+    ring = ring[np.any(ring != np.roll(ring, 1, axis=0), axis=1)]  # no repeats, cyclically
+    assume(len(ring) >= 3)
+    padded = ring.copy()
+    for k in sorted({r % len(ring) for r in repeats}, reverse=True):
+        padded = np.insert(padded, k, padded[k], axis=0)
+    valid = shapely.is_valid(shapely.Polygon(ring))
+    assert invalid_frames(padded[None]).tolist() == [not valid]
