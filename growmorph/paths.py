@@ -244,9 +244,11 @@ class VertexPaths:
         """
         m, k = self.times.shape
         d = self.dim
+        nt = len(ts)
+        if self._seg is None and nt * m * k <= 65536:
+            return self._linear_direct(ts)
         t0, p0, v = self._slot_table()
         idx = self._slots(ts)
-        nt = len(ts)
         rows = max(1, 16384 // m)
         dt = np.empty((min(rows, nt), m))
         if d == 2:
@@ -274,6 +276,26 @@ class VertexPaths:
                 np.take(p0[c], i, out=o)
                 o += tt
         return out.view(np.float64).reshape(nt, m, 2) if d == 2 else out
+
+    def _linear_direct(self, ts) -> np.ndarray:
+        """:meth:`_linear` without building the table, for a few frames (the same numbers).
+
+        One frame of a fresh morph (the editor's preview) would otherwise pay
+        for a table of every knot.
+        """
+        m, k = self.times.shape
+        passed = (self.times[None, :, :] <= ts[:, None, None]).sum(axis=2)  # knots at or before t
+        i = np.maximum(passed - 1, 0)
+        i1 = np.minimum(i + 1, k - 1)
+        rows = np.arange(m)
+        t0 = self.times[rows, i]
+        h = self.times[rows, i1] - t0
+        p0 = self.points[rows, i]
+        step = self.points[rows, i1] - p0
+        v = np.zeros_like(step)
+        np.divide(step, h[..., None], out=v, where=(h > 0)[..., None] & (passed > 0)[..., None]
+                  & (passed < k)[..., None])
+        return p0 + (ts[:, None] - t0)[..., None] * v
 
     def _pchip_slopes(self) -> np.ndarray:
         """Fritsch-Carlson monotone slopes per knot, (M, K, D); padding gets 0."""

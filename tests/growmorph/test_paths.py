@@ -87,3 +87,54 @@ def test_a_segment_of_no_duration_is_over_at_once(frames):
     out = vp.evaluate(ts)[:, 0]
     assert (out[ts >= 0.5] == [1.0, 2.0]).all()
     assert np.allclose(out[ts < 0.5], np.column_stack([2 * ts[ts < 0.5], 0 * ts[ts < 0.5]]))
+
+
+def random_paths(seed, dim=2, zero_durations=False):
+    """Padded random paths (some with segments of no duration)."""
+    rng = np.random.default_rng(seed)
+    m, k = int(rng.integers(1, 30)), int(rng.integers(2, 7))
+    times = np.sort(rng.uniform(0, 1, (m, k)), axis=1)
+    if zero_durations and k > 2:
+        times[:, 2] = times[:, 1]
+    counts = rng.integers(2, k + 1, m)
+    points = rng.normal(size=(m, k, dim))
+    for r in range(m):
+        times[r, counts[r]:] = times[r, counts[r] - 1]
+        points[r, counts[r]:] = points[r, counts[r] - 1]
+    return VertexPaths(times, points, counts), rng
+
+
+def reference(vp, ts):
+    """Linear positions by np.interp, path by path (a knot of no duration: its later point)."""
+    out = np.empty((len(ts), len(vp), vp.dim))
+    for r in range(len(vp)):
+        t, p = vp.times[r, :vp.counts[r]], vp.points[r, :vp.counts[r]]
+        for c in range(vp.dim):
+            out[:, r, c] = np.interp(ts, t, p[:, c])
+    return out
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+@pytest.mark.parametrize("seed", range(25))
+def test_few_and_many_frames_agree_with_interpolation_and_each_other(seed, dim):
+    vp, rng = random_paths(seed, dim, zero_durations=seed % 2 == 0)
+    few = np.sort(np.concatenate([[0.0, 1.0], vp.times.ravel()[:4], rng.uniform(-0.2, 1.2, 6)]))
+    many = np.sort(np.concatenate([few, rng.uniform(0, 1, 4000)]))  # past the small path
+    direct = vp.evaluate(few)  # a fresh object: no table yet
+    np.testing.assert_allclose(direct, reference(vp, few), atol=1e-12)
+    np.testing.assert_allclose(vp.evaluate(many), reference(vp, many), atol=1e-12)
+    # once the table exists, the few frames come from it: the same bits
+    np.testing.assert_array_equal(vp.evaluate(few), direct)
+
+
+@pytest.mark.parametrize("frames", [3, 5000])
+def test_a_vertex_is_exactly_at_its_knot_and_exactly_still_at_rest(frames):
+    vp, _ = random_paths(7)
+    ts = np.concatenate([vp.times[:, 1], np.linspace(0, 1, frames)])
+    order = np.argsort(ts)
+    out = vp.evaluate(ts[order])[np.argsort(order)]
+    rows = np.arange(len(vp))
+    np.testing.assert_array_equal(out[rows, rows], vp.points[rows, 1])  # at knot 1: bit-exact
+    sampled = out[len(vp):]
+    late = sampled[ts[len(vp):] >= vp.times.max()]
+    np.testing.assert_array_equal(late, np.broadcast_to(vp.end(), late.shape))
