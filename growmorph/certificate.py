@@ -37,15 +37,16 @@ does not count, and the sampled frames drop it. Once open it must be
 simple and clear of the others; a crossing it already has when it opens is
 seen by the sampled frames, not by the exact search.
 
-Where the time goes (cProfile, geodesic and auto morphs of 400-550
-vertices of the dev corpus, about 35 ms each before this was measured):
-the exact search about 55 % (some 20 000 box pairs and 6 000 quadratic
-roots per morph, most of them between vertices that are stacked or born at
-one point, which are contacts but no crossings), the sampled frames about
-30 % (evaluating 199 frames, dropping repeats, GEOS ``is_valid``: each a
-third), the endpoint overlay (``symmetric_difference``) about 10 %. The
-endpoints are now recognised without an overlay when the frame runs along
-the input (:func:`_traces`); the rest is still there.
+Where the time goes (line profiles, default morphs of the dev corpus, 200-550
+vertices): the exact search some two thirds (20 000-50 000 box pairs and
+3 000-14 000 contact roots per morph, most of them vertices that meet an
+edge's end at a knot: stacked vertices parting, or born at one point, which
+are contacts but no crossings), the sampled frames most of the rest
+(evaluating 199 frames and GEOS ``is_valid``, which takes the frames with
+their repeated vertices as they are), the endpoint test a few per cent.
+The narrow phase works on complex numbers ``x + iy`` (one numpy pass per
+operation where ``(n, 2)`` arrays take several), the knot search is laid
+out once per morph, and a contact seen by two pieces is tested once.
 """
 
 from typing import NamedTuple
