@@ -2,7 +2,7 @@
 
 import inspect
 
-from .baselines import edge_angle, linear, merging, sederberg
+from .baselines import arap, edge_angle, linear, merging, sederberg
 from .core_increment import core_increment
 from .errors import InvalidOptionError
 from .morphs import Morph
@@ -25,6 +25,7 @@ METHODS = {
     "merging": merging,
     "sederberg": sederberg,
     "edge-angle": edge_angle,
+    "arap": arap,
 }
 
 
@@ -41,8 +42,13 @@ def morph(source, target, method: str = DEFAULT_METHOD, **options) -> Morph:
         ``'perimeter'``, ``'half-line'``, ``'projection'``, ``'geodesic'``
         and ``'auto'`` (the default, :data:`DEFAULT_METHOD`: the first
         certified morph; :func:`growmorph.core_increment`), or the baselines ``'linear'``,
-        ``'merging'``, ``'sederberg'`` and ``'edge-angle'``
-        (:mod:`growmorph.baselines`).
+        ``'merging'``, ``'sederberg'``, ``'edge-angle'`` and ``'arap'``
+        (:mod:`growmorph.baselines`). ``'arap'`` is as-rigid-as-possible
+        interpolation (Alexa et al. 2000) on a compatible triangulation of
+        the two shapes (thesis 4.2.4): rigid parts stay rigid, a rotated
+        copy stays congruent; it takes simple polygons only (no holes, one
+        piece) and keeps the triangles in ``m.meta["faces"]``
+        (``m.mesh_frames(ts)`` gives all their vertices).
     **options
         Passed to the method; an option the method does not take is an
         :class:`InvalidOptionError`.

@@ -1,0 +1,158 @@
+"""Compatible triangulations (thesis 4.2.4): valid in both polygons, same faces, outline kept."""
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from shapely.geometry import Polygon
+
+from growmorph.baselines import compatible_triangulation
+from growmorph.baselines._compatible import (
+    _spread_repeats,
+    interior_diagonals,
+    joint_triangles,
+    outline_pairs,
+    polygon_triangles,
+    triangle_areas,
+)
+from growmorph.errors import InvalidOptionError, UnsupportedShapeError
+from growmorph.geometry import as_ring
+from mesh3d.predicates import orient2d
+
+from ...conftest import circle, square, star
+
+
+def check_valid(ct, source, target):
+    """Both vertex arrays triangulate their polygon: ccw (exact), areas sum, outline on it."""
+    for pts, shape in ((ct.source_points, source), (ct.target_points, target)):
+        poly = Polygon(as_ring(shape))
+        f = ct.faces
+        assert (orient2d(pts[f[:, 0]], pts[f[:, 1]], pts[f[:, 2]]) > 0).all()
+        assert abs(triangle_areas(pts, f).sum() / poly.area - 1) < 1e-9
+        outline = Polygon(pts[ct.boundary])
+        assert outline.is_valid
+        assert outline.symmetric_difference(poly).area < 1e-9 * poly.area
+        # every input vertex is an outline vertex
+        ring = as_ring(shape)
+        got = {tuple(p) for p in pts[ct.boundary].tolist()}
+        assert all(tuple(p) in got for p in ring.tolist())
+    # one mesh: every vertex used, every inner edge in two faces, outline edges in one
+    assert set(np.unique(ct.faces)) == set(range(len(ct.source_points)))
+    e = np.sort(np.concatenate([ct.faces[:, [0, 1]], ct.faces[:, [1, 2]], ct.faces[:, [2, 0]]]),
+                axis=1)
+    _, count = np.unique(e, axis=0, return_counts=True)
+    assert count.max() <= 2
+    assert (count == 1).sum() == len(ct.boundary)
+
+
+def test_square_to_rectangle_known():
+    ct = compatible_triangulation(square(), [[0, 0], [3, 0], [3, 1], [0, 1]])
+    assert len(ct.boundary) == 4 and ct.n_crossings == 0 and len(ct.faces) == 2
+    check_valid(ct, square(), [[0, 0], [3, 0], [3, 1], [0, 1]])
+
+
+@pytest.mark.parametrize("correspondence_method", ["sederberg", "merging"])
+@pytest.mark.parametrize("triangulation", ["joint", "delaunay"])
+def test_glyph_pairs_are_compatible(glyph_pair_list, correspondence_method, triangulation):
+    for p in glyph_pair_list[:6]:
+        ct = compatible_triangulation(p["source"], p["target"], correspondence_method,
+                                      triangulation=triangulation)
+        check_valid(ct, p["source"], p["target"])
+
+
+def test_without_improvement_is_the_overlay_and_still_valid(glyph_pair_list):
+    p = glyph_pair_list[0]
+    raw = compatible_triangulation(p["source"], p["target"], improve=False)
+    check_valid(raw, p["source"], p["target"])
+    assert raw.flips == raw.collapses == 0
+    assert len(raw.source_points) == len(raw.boundary) + raw.n_crossings
+    better = compatible_triangulation(p["source"], p["target"])
+    assert len(better.source_points) == len(better.boundary) + better.n_crossings \
+        - better.collapses
+
+
+def test_same_polygon_twice_needs_no_crossing():
+    s = star(9)
+    ct = compatible_triangulation(s, s)
+    assert ct.n_crossings == 0
+    assert np.array_equal(ct.source_faces, ct.target_faces)
+    assert np.array_equal(ct.source_points, ct.target_points)
+
+
+def test_joint_triangles_agree_when_one_triangulation_fits_both():
+    p = circle(12)
+    q = circle(12) * [2.0, 0.5]  # an affine image: every triangle of one fits the other
+    fa, fb = joint_triangles(p, q)
+    assert sorted(map(tuple, fa.tolist())) == sorted(map(tuple, fb.tolist()))
+    assert len(fa) == 10
+
+
+def test_interior_diagonals_refuse_chords_along_the_outline():
+    ring = np.array([[0, 0], [1, 0], [2, 0], [2, 1], [0, 1.]])  # vertex 1 on a straight stretch
+    ok = interior_diagonals(ring)
+    assert not ok[0, 2]  # runs along the bottom edge
+    assert ok[1, 3] and ok[1, 4]
+    assert ok[0, 1] and ok[4, 0]  # edges
+    faces = polygon_triangles(ring)
+    assert len(faces) == 3
+    assert (orient2d(ring[faces[:, 0]], ring[faces[:, 1]], ring[faces[:, 2]]) > 0).all()
+
+
+def test_spread_repeats_known():
+    pts = np.array([[0, 0], [1, 0], [1, 0], [1, 0], [1, 1.]])
+    u = np.array([0.0, 0.2, 0.3, 0.4, 0.6])
+    out = _spread_repeats(pts, u)
+    assert out[2].tolist() == [1.0, 0.0]  # the middle of the run keeps the vertex
+    assert np.allclose(out[1], [2 / 3, 0])  # on the edge before, at its parameter
+    assert np.allclose(out[3], [1, 1 / 3])  # on the edge after
+    assert np.array_equal(out[[0, 4]], pts[[0, 4]])
+
+
+def test_outline_pairs_keep_the_correspondence_of_sederberg():
+    a, b = as_ring(square()), as_ring(star(5))
+    p, q, u = outline_pairs(a, b)
+    assert len(p) == len(q) == len(u) and (np.diff(u) > 0).all() and u[0] == 0
+    assert len(np.unique(p, axis=0)) == len(p) and len(np.unique(q, axis=0)) == len(q)
+
+
+def test_refusals():
+    holed = Polygon(square(s=4), [square(1, 1, 1)[::-1]])
+    with pytest.raises(UnsupportedShapeError, match="no holes"):
+        compatible_triangulation(holed, square())
+    with pytest.raises(InvalidOptionError):
+        compatible_triangulation(square(), star(), triangulation="ear")
+    with pytest.raises(InvalidOptionError):
+        compatible_triangulation(square(), star(), correspondence_method="linear")
+    with pytest.raises(InvalidOptionError):
+        compatible_triangulation(square(), star(), stiffness=2)
+
+
+@pytest.mark.parametrize("a, b", [
+    # found by hypothesis: points placed on one edge by merging, collinear only up to rounding
+    ([[0.25980762, 1.15], [-0.37890625, 1.65628488], [-0.15625, 0.72936706]],
+     [[0.28246817, 0.91256725], [-0.47139674, 1.38192126], [-1.375, 0.5],
+      [0.35355339, 0.14644661]]),
+    ([[1.0, 0.0], [-0.5, 0.8660254], [-0.5, -0.8660254]],
+     [[0.5, 0.8660254], [-0.75, 1.29903811], [0.5, -0.8660254]]),
+])
+def test_points_on_one_edge_get_no_chord_between_them(a, b):
+    for method in ("merging", "sederberg"):
+        check_valid(compatible_triangulation(np.array(a), np.array(b), method), a, b)
+
+
+@st.composite
+def star_shaped(draw, n_max=14):
+    n = draw(st.integers(3, n_max))
+    radii = np.array(draw(st.lists(st.floats(0.3, 1.5), min_size=n, max_size=n)))
+    jitter = np.array(draw(st.lists(st.floats(0.0, 0.8), min_size=n, max_size=n)))
+    a = (np.arange(n) + jitter) * 2 * np.pi / n
+    ring = np.column_stack([np.cos(a), np.sin(a)]) * radii[:, None]
+    shift = np.array([draw(st.floats(-1, 1)), draw(st.floats(-1, 1))])
+    return ring + shift
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(star_shaped(), star_shaped(), st.sampled_from(["sederberg", "merging"]))
+def test_random_star_shaped_pairs(a, b, correspondence_method):
+    ct = compatible_triangulation(a, b, correspondence_method)
+    check_valid(ct, a, b)
