@@ -1,5 +1,6 @@
 """``growmorph.morph``: one entry point for every morphing method."""
 
+import functools
 import inspect
 
 from .baselines import arap, edge_angle, linear, merging, sederberg
@@ -27,6 +28,12 @@ METHODS = {
     "edge-angle": edge_angle,
     "arap": arap,
 }
+
+
+@functools.lru_cache(maxsize=None)
+def _signature(fn):
+    """``inspect.signature`` of a method, kept: building it costs a tenth of a simple morph."""
+    return inspect.signature(fn)
 
 
 def morph(source, target, method: str = DEFAULT_METHOD, **options) -> Morph:
@@ -73,7 +80,7 @@ def morph(source, target, method: str = DEFAULT_METHOD, **options) -> Morph:
             f"method: expected one of {sorted(METHODS)}, got {method!r}"
         ) from None
     try:  # check the option names first, so that a TypeError inside is a bug, not a user error
-        inspect.signature(fn).bind(source, target, method=method, **options)
+        _signature(fn).bind(source, target, method=method, **options)
     except TypeError as err:
         raise InvalidOptionError(f"method {method!r}: {err}") from err
     return fn(source, target, method=method, **options)
