@@ -12,7 +12,9 @@ def test_import_contracts_are_kept():
     assert shutil.which("lint-imports"), "install the dev extra: pip install -e '.[dev]'"
     res = subprocess.run(["lint-imports"], cwd=REPO, capture_output=True, text=True)
     assert res.returncode == 0, res.stdout[-2000:]
-    assert "4 kept, 0 broken" in res.stdout
+    contracts = (REPO / "pyproject.toml").read_text().count("[[tool.importlinter.contracts]]")
+    assert contracts >= 5
+    assert f"{contracts} kept, 0 broken" in res.stdout
 
 
 def test_no_name_shadows_a_module():
