@@ -92,7 +92,8 @@ def test_each_part_alone_takes_the_first_least_crossing_least_travel_method():
 
 
 @pytest.mark.parametrize("name", ["DejaVu Sans:v -> DejaVu Sans:C",
-                                  "DejaVu Sans:F -> DejaVu Sans:Y"])
+                                  "DejaVu Sans:F -> DejaVu Sans:Y",
+                                  "DejaVu Sans:s -> DejaVu Sans:v"])  # two parts
 def test_the_greedy_pass_over_the_whole_morph_follows_its_rule(glyph_pair_list, name):
     pair = next(p for p in glyph_pair_list if p["name"] == name)
     dec = decomposed(pair["source"], pair["target"])
@@ -135,6 +136,7 @@ TWO_PARTS = (star(5, 0.3, 1.0), star(5, 0.3, 1.0, x=0.6, phase=0.3))
 #: (schedule asked for, the schedule of every try in order, geodesic everywhere?)
 TRIES = {
     None: [("sequential", True), ("sequential", True), ("sequential", False)],
+    "sequential": [("sequential", True), ("sequential", True), ("sequential", False)],
     "simultaneous": [("simultaneous", True), ("sequential", True), ("sequential", True),
                      ("sequential", False), ("simultaneous", False)],
 }
@@ -158,7 +160,7 @@ def test_the_tries_come_in_order_and_the_first_certified_wins(monkeypatch, sched
     fake = Certifier(-1)
     monkeypatch.setattr(certificate, "validity", fake)
     growmorph.morph(*TWO_PARTS, method="auto", schedule=schedule)
-    dense = 2 if schedule is None else 3
+    dense = 3 if schedule == "simultaneous" else 2
     for k, density in ((dense - 2, 1.0), (dense - 1, 2.0)):
         growth = {p.id: geodesic(p.c1, p.c0, closed=p.contact == "cut", density=density)
                   for p in dec.parts}
@@ -191,3 +193,21 @@ def test_when_no_try_is_certified_the_one_valid_longest_wins_the_first_on_ties(m
     assert not m.meta["certified"] and m.meta["first_invalid_t"] == 0.5
     assert m.meta["schedule"] == "sequential"
     np.testing.assert_array_equal(m.paths.points, fake.seen[1].paths.points)
+
+
+def test_every_try_is_certified_with_the_interpolation_asked_for(monkeypatch):
+    fake = Certifier(-1)
+    monkeypatch.setattr(certificate, "validity", fake)
+    m = growmorph.morph(*TWO_PARTS, method="auto", interpolation="cubic")
+    assert m.interpolation == "cubic" and len(fake.seen) == 3
+    assert all(s.interpolation == "cubic" and s.method == "auto" for s in fake.seen)
+
+
+def test_the_per_part_score_uses_the_interpolation(glyph_pair_list):
+    pair = next(p for p in glyph_pair_list if p["name"] == "DejaVu Sans:v -> DejaVu Sans:C")
+    dec = decomposed(pair["source"], pair["target"])
+    growth = {p.id: grow("perimeter", p.c1, p.c0, p.contact == "cut") for p in dec.parts}
+    paths = merge(dec, growth, "steps", "simultaneous")
+    frames = paths.evaluate(np.linspace(0, 1, AUTO_FRAMES), "cubic")
+    want = int((crossing_frames(frames) > 0).sum())
+    assert _score(dec, growth, "steps", "simultaneous", "cubic")[0] == want
