@@ -10,10 +10,13 @@ On the dev corpus (pairs superimposed at their centroids, as in
    the compatible triangulation flat or flipped in some frame;
 2. rotated copies (every source turned by 2 radians and moved): the largest
    change of any pairwise distance of the mesh at t = 1/2, relative to the size;
-3. speed: setup (compatible triangulation and factorisation) per pair, and
-   one frame after the first, median of repeated runs, for the pairs whose
-   outlines are nearest 500 vertices (the dev corpus's rings subdivided to
-   about 250 vertices each) and for the dev pairs themselves.
+3. speed: setup (correspondence, compatible triangulation, factorisation and
+   the flip guard) per pair, the sederberg correspondence alone (the part of
+   the setup that is not arap's own), one frame after the first (median of
+   repeated runs) and one frame of a batch of 201, for the dev pairs and for
+   pairs of about 500 input vertices (dev rings subdivided to 250 each),
+   with the input and mesh sizes and the flip guard's rounds. Times are the
+   process's CPU time (all of it single-threaded), not the wall clock.
 
 Usage: ``python benchmarks/bench_arap.py [PAIRS.json] [--quick]``
 """
@@ -28,10 +31,14 @@ from bench_crossing_free import DEFAULT_PAIRS, FRAMES, centre_pairs, score
 
 import growmorph
 from growmorph.baselines._compatible import triangle_areas
+from growmorph.baselines._sederberg import correspondence
 from growmorph.geometry import as_ring, subdivide_to
 from growmorph.study.datasets import load_pairs
 
 METHODS = ["arap", "linear", "sederberg"]
+#: CPU time of this process: the code is single-threaded, and on a shared machine the
+#: wall clock measures the other jobs too.
+CLOCK = time.process_time
 
 
 def quality(pairs):
@@ -70,20 +77,27 @@ def rotated(pairs, theta=2.0):
 def timing(pairs, runs):
     out = []
     for p in pairs:
-        t0 = time.perf_counter()
-        m = growmorph.morph(p["source"], p["target"], method="arap")
-        setup = time.perf_counter() - t0
+        a, b = as_ring(p["source"]), as_ring(p["target"])
+        t0 = CLOCK()
+        m = growmorph.morph(a, b, method="arap")
+        setup = CLOCK() - t0
+        t0 = CLOCK()
+        correspondence(a, b)  # the sederberg correspondence alone, part of the setup
+        corr = CLOCK() - t0
         m.at(0.3)  # the first frame
         ts = []
         for k in range(runs):
-            t1 = time.perf_counter()
+            t1 = CLOCK()
             m.at(0.31 + 0.001 * k)
-            ts.append(time.perf_counter() - t1)
-        batch = time.perf_counter()
-        m.frames(FRAMES)
-        batch = (time.perf_counter() - batch) / FRAMES
-        out.append((m.n_vertices, len(m.start), len(m.faces), 1e3 * setup,
-                    1e3 * float(np.median(ts)), 1e3 * batch))
+            ts.append(CLOCK() - t1)
+        batch = []
+        for _ in range(max(3, runs // 4)):
+            t1 = CLOCK()
+            m.frames(FRAMES)
+            batch.append((CLOCK() - t1) / FRAMES)
+        out.append((len(a) + len(b), m.n_vertices, len(m.start), len(m.faces), m.guard_rounds,
+                    1e3 * setup, 1e3 * corr, 1e3 * float(np.median(ts)),
+                    1e3 * float(np.median(batch))))
     return np.array(out)
 
 
@@ -112,20 +126,24 @@ def main(argv=None):
         print(f"{m:<12} {r['cross']:>6} {r['inexact']:>8} {r['errors']:>7} {flipped:>8}")
     print(f"\n2. rotated copies (turned 2 rad): largest change of a mesh distance at t = 1/2, "
           f"relative to the size: {rotated(pairs):.1e}")
-    print("\n3. speed (ms): setup = morph(); frame = at(t) after the first, median of "
-          f"{runs}; per frame in frames({FRAMES})")
-    print(f"{'pairs':<28} {'outline':>8} {'mesh':>6} {'faces':>6} {'setup':>9} {'frame':>8}"
-          f" {'batched':>8}")
+    print("\n3. speed (ms of CPU time): setup = morph(), of which corr = the sederberg "
+          f"correspondence; frame = at(t) after the first, median of {runs}; batched = per "
+          f"frame in frames({FRAMES}), median of several")
+    head = (f"{'pairs':<26} {'input':>6} {'outline':>7} {'mesh':>6} {'faces':>6} {'guard':>5}"
+            f" {'setup':>8} {'corr':>8} {'frame':>7} {'batched':>7}")
+    print(head)
+
+    def row(label, r):
+        return (f"{label:<26} {r[0]:>6.0f} {r[1]:>7.0f} {r[2]:>6.0f} {r[3]:>6.0f} {r[4]:>5.0f}"
+                f" {r[5]:>8.1f} {r[6]:>8.1f} {r[7]:>7.3f} {r[8]:>7.3f}")
+
     big = subdivided(pairs[: (4 if args.quick else 10)], 250)
     for label, ps in (("dev pairs (median)", pairs), ("subdivided to 250 + 250", big)):
         t = timing(ps, runs)
-        med = np.median(t, axis=0)
-        print(f"{label:<28} {med[0]:>8.0f} {med[1]:>6.0f} {med[2]:>6.0f} {med[3]:>9.1f}"
-              f" {med[4]:>8.3f} {med[5]:>8.3f}")
+        print(row(label, np.median(t, axis=0)))
         if label.startswith("subdivided"):
-            for row in t:
-                print(f"{'':<28} {row[0]:>8.0f} {row[1]:>6.0f} {row[2]:>6.0f} {row[3]:>9.1f}"
-                      f" {row[4]:>8.3f} {row[5]:>8.3f}")
+            for r in t:
+                print(row("", r))
 
 
 if __name__ == "__main__":

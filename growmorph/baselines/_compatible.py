@@ -249,12 +249,38 @@ def input_edges(points, ring) -> np.ndarray:
     return np.column_stack([np.where(vid >= 0, (vid - 1) % n, edge), edge])
 
 
+def _in_corner(ring, i, j) -> np.ndarray:
+    """Whether the chord from vertex ``i`` towards vertex ``j`` starts into the polygon.
+
+    A quick filter before GEOS, in floating point with a margin so that it
+    refuses only chords clearly outside the corner at ``i`` (between the
+    edge in and the edge out, counter-clockwise): those leave the polygon
+    at once, and GEOS would refuse them too. A chord along an edge or
+    nearly so is left to GEOS.
+    """
+    k = len(ring)
+    a, b, c = ring[(i - 1) % k], ring[i], ring[(i + 1) % k]
+
+    def sine(e, f):  # of the turn from direction e to direction f
+        cross = e[:, 0] * f[:, 1] - e[:, 1] * f[:, 0]
+        return cross / (np.hypot(*e.T) * np.hypot(*f.T))
+
+    edge_in, edge_out, chord = b - a, c - b, ring[j] - b
+    left_of_in, left_of_out = sine(edge_in, chord), sine(edge_out, chord)
+    margin = -1e-9
+    return np.where(sine(edge_in, edge_out) > 0,
+                    np.minimum(left_of_in, left_of_out) > margin,  # convex: between the edges
+                    np.maximum(left_of_in, left_of_out) > margin)  # reflex: not behind both
+
+
 def interior_diagonals(ring, edges=None) -> np.ndarray:
     """(K, K) bool: which vertex pairs of a simple ring may be triangle sides.
 
     True for the ring's edges and for the chords whose inside lies in the
     polygon's inside, touching its outline nowhere (GEOS ``relate``, pattern
-    ``TFF******``, after a prepared ``contains`` as a quick filter): a chord
+    ``TFF******``, after a prepared ``contains`` as a quick filter, and
+    before both :func:`_in_corner`, which leaves about half the chords of a
+    glyph outline to GEOS): a chord
     through another vertex or along a straight stretch is refused, so no
     triangle over these sides is flat. ``edges`` (:func:`input_edges`):
     chords between two points of one input edge are refused too, whatever
@@ -272,9 +298,13 @@ def interior_diagonals(ring, edges=None) -> np.ndarray:
         return ok
     poly = Polygon(ring)
     shapely.prepare(poly)
-    chords = shapely.linestrings(np.stack([ring[i], ring[j]], axis=1))
-    inside = shapely.contains(poly, chords)
-    inside[inside] = shapely.relate_pattern(chords[inside], poly, "TFF******")
+    # GEOS only for the chords that leave both ends into the polygon's corner there
+    inside = _in_corner(ring, i, j) & _in_corner(ring, j, i)
+    cand = np.flatnonzero(inside)
+    chords = shapely.linestrings(np.stack([ring[i[cand]], ring[j[cand]]], axis=1))
+    ok_geos = shapely.contains(poly, chords)
+    ok_geos[ok_geos] = shapely.relate_pattern(chords[ok_geos], poly, "TFF******")
+    inside[cand] = ok_geos
     if edges is not None:  # two points on one input edge: the chord runs along the outline
         ei, ej = edges[i], edges[j]
         along = ((ei[:, 0] == ej[:, 0]) | (ei[:, 0] == ej[:, 1]) | (ei[:, 1] == ej[:, 0])
@@ -284,24 +314,40 @@ def interior_diagonals(ring, edges=None) -> np.ndarray:
     return ok
 
 
-def _log_badness(ring, i, k, j):
-    """log of ``(l1^2 + l2^2 + l3^2) / (4 sqrt(3) area)`` (0 for an equilateral), inf if not ccw."""
-    a, b, c = ring[i], ring[k], ring[j]
-    e1, e2, e3 = b - a, c - b, a - c
-    area = 0.5 * (e1[..., 0] * (-e3[..., 1]) - e1[..., 1] * (-e3[..., 0]))
-    l2 = (e1 * e1).sum(-1) + (e2 * e2).sum(-1) + (e3 * e3).sum(-1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        bad = np.log(l2 / (4 * np.sqrt(3) * area))
-    return np.where(area > 0, bad, np.inf)
+def _by_diagonal(x, fill):
+    """(K, K) table ``x`` kept by diagonal: ``out[d, i] = x[i, i + d]``, ``fill`` past the end."""
+    k = len(x)
+    d, i = np.indices((k, k))
+    j = i + d
+    ok = j < k
+    out = np.full(x.shape, fill, dtype=x.dtype)
+    out[ok] = x[i[ok], j[ok]]
+    return out
+
+
+def _windows(table, gap):
+    """Views of a by-diagonal table for the sub-polygons ``i..j``, ``j = i + gap``.
+
+    Returns ``x[i, m]`` and ``x[m, j]`` as ``(gap - 1, K - gap)`` arrays (row
+    ``m - i - 1``, column ``i``) and ``x[i, j]`` as ``(1, K - gap)``: the first
+    is a block of rows, the second walks each column's anti-diagonal
+    (``table[gap - d, i + d]``, a strided view), the third one row.
+    """
+    n = table.shape[1] - gap
+    s0, s1 = table.strides
+    second = np.lib.stride_tricks.as_strided(table[gap - 1, 1:], shape=(gap - 1, n),
+                                             strides=(s1 - s0, s1), writeable=False)
+    return table[1:gap, :n], second, table[gap, :n][None, :]
 
 
 def _backtrack(split, k):
+    """Triangles of the sub-polygon ``0..k-1`` from the by-diagonal table of splits ``m - i``."""
     faces, stack = [], [(0, k - 1)]
     while stack:
         i, j = stack.pop()
         if j - i < 2:
             continue
-        m = int(split[i, j])
+        m = i + int(split[j - i, i])
         faces.append((i, m, j))
         stack += [(i, m), (m, j)]
     return np.array(faces, dtype=np.int64).reshape(-1, 3)
@@ -312,7 +358,9 @@ def joint_triangles(p, q, edges_p=None, edges_q=None):
 
     Both are optimal triangulations of their ring over its vertices
     (Klincsek's dynamic programme over the sub-polygons ``i..j``, O(K^3)
-    arithmetic in O(K) numpy steps) for one sum of costs per triangle
+    arithmetic in O(K) numpy steps; the tables are kept by diagonal,
+    ``table[j - i, i]``, so that every step reads strided views of them
+    and gathers nothing) for one sum of costs per triangle
     ``(i, k, j)``: a triangle of both rings costs its log badness
     ``log((l1^2 + l2^2 + l3^2) / (4 sqrt(3) area))`` in the one plus that
     in the other; a triangle of one ring only (a side is no interior chord
@@ -335,34 +383,44 @@ def joint_triangles(p, q, edges_p=None, edges_q=None):
         Counter-clockwise triangles over the indices ``0..K-1``.
     """
     k = len(p)
-    va, vb = interior_diagonals(p, edges_p), interior_diagonals(q, edges_q)
-    cost = {"a": np.full((k, k), np.inf), "b": np.full((k, k), np.inf)}
+    rings = {}
+    for key, ring, edges in (("a", p, edges_p), ("b", q, edges_q)):
+        dx = ring[None, :, 0] - ring[:, None, 0]  # dx[i, j]: x of ring[j] - ring[i]
+        dy = ring[None, :, 1] - ring[:, None, 1]
+        rings[key] = (_by_diagonal(interior_diagonals(ring, edges), False),
+                      _by_diagonal(dx, 0.0), _by_diagonal(dy, 0.0),
+                      _by_diagonal(dx * dx + dy * dy, 0.0))
+    cost = {"a": np.full((k, k), np.inf), "b": np.full((k, k), np.inf)}  # cost[j - i, i]
     split = {"a": np.zeros((k, k), np.int64), "b": np.zeros((k, k), np.int64)}
-    idx = np.arange(k - 1)
     for c in cost.values():
-        c[idx, idx + 1] = 0.0
+        c[1, :k - 1] = 0.0
+    norm = 4 * np.sqrt(3)
     for gap in range(2, k):
-        i = np.arange(k - gap)[:, None]
-        j = i + gap
-        m = i + np.arange(1, gap)[None, :]
-        in_a = va[i, m] & va[m, j] & va[i, j]
-        in_b = vb[i, m] & vb[m, j] & vb[i, j]
-        bad_a = np.where(in_a, _log_badness(p, i, m, j), np.inf)
-        bad_b = np.where(in_b, _log_badness(q, i, m, j), np.inf)
-        both = bad_a + bad_b
-        for key, own, own_bad in (("a", in_a, bad_a), ("b", in_b, bad_b)):
-            c = cost[key]
-            tri = np.where(in_a & in_b, both, 2 * own_bad + UNSHARED)
-            total = np.where(own, c[i, m] + c[m, j] + tri, np.inf)
-            best = np.argmin(total, axis=1)
-            rows = np.arange(k - gap)
-            c[rows, rows + gap] = total[rows, best]
-            split[key][rows, rows + gap] = m[rows, best]
-    fa, fb = _backtrack(split["a"], k), _backtrack(split["b"], k)
-    if not (np.isfinite(cost["a"][0, k - 1]) and np.isfinite(cost["b"][0, k - 1])):
+        cols = np.arange(k - gap)
+        inside, bad = {}, {}
+        for key, (valid, dx, dy, d2) in rings.items():
+            v1, v2, v3 = _windows(valid, gap)
+            x1, _, x3 = _windows(dx, gap)
+            y1, _, y3 = _windows(dy, gap)
+            s1, s2, s3 = _windows(d2, gap)
+            area = 0.5 * (x1 * y3 - y1 * x3)  # of (i, m, j): (m - i) x (j - i)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                log_bad = np.log((s1 + s2 + s3) / (norm * area))
+            inside[key] = v1 & v2 & v3
+            bad[key] = np.where(inside[key] & (area > 0), log_bad, np.inf)
+        shared = inside["a"] & inside["b"]
+        both = bad["a"] + bad["b"]
+        for key in ("a", "b"):
+            c1, c2, _ = _windows(cost[key], gap)
+            tri = np.where(shared, both, 2 * bad[key] + UNSHARED)
+            total = np.where(inside[key], c1 + c2 + tri, np.inf)
+            best = np.argmin(total, axis=0)
+            cost[key][gap, cols] = total[best, cols]
+            split[key][gap, cols] = best + 1
+    if not (np.isfinite(cost["a"][k - 1, 0]) and np.isfinite(cost["b"][k - 1, 0])):
         raise CompatibleTriangulationError("triangulation: no triangulation over the ring's "
                                            "vertices was found (internal error)")
-    return fa, fb
+    return _backtrack(split["a"], k), _backtrack(split["b"], k)
 
 
 def _positive(points, faces) -> np.ndarray:

@@ -8,7 +8,14 @@ from shapely.geometry import Polygon
 
 import growmorph
 from growmorph.baselines import ArapMorph
-from growmorph.baselines._arap import consistent_angles, polar_angles
+from growmorph.baselines._arap import (
+    GUARD_FRAMES,
+    GUARD_MARGIN,
+    GUARD_ROUNDS,
+    SOLVE_FRAMES,
+    consistent_angles,
+    polar_angles,
+)
 from growmorph.baselines._compatible import triangle_areas
 from growmorph.errors import InvalidOptionError, UnsupportedShapeError
 
@@ -75,25 +82,46 @@ def test_endpoints_are_the_outline_exactly(glyph_pair_list):
             assert Polygon(ring).symmetric_difference(ref).area < 1e-9 * ref.area
 
 
-def test_few_glyph_pairs_flip_a_triangle(glyph_pair_list):
-    """No triangle turns over in 201 frames, but in the few pairs measured to (3 of 20).
+def flipped_frames(m, ts):
+    """Frames of ``ts`` in which some triangle of the morph's mesh is flat or clockwise."""
+    areas = np.array([triangle_areas(f, m.faces) for f in m.mesh_frames(ts)])
+    return np.flatnonzero((areas <= 0).any(axis=1))
 
-    ARAP promises no injectivity; the count is a regression bound, and each
-    of the other pairs must stay flip-free.
-    """
+
+def test_no_glyph_pair_flips_a_triangle_and_the_guard_is_why(glyph_pair_list):
+    """No triangle turns over in 201 frames of 20 glyph pairs; without the flip
+    guard (equal weights, the paper's energy) some pairs do (3 of these 20 measured)."""
     ts = np.linspace(0, 1, 201)
-    flipped = []
+    unguarded = []
     for k, p in enumerate(glyph_pair_list[:20]):
         m = growmorph.morph(p["source"], p["target"], method="arap")
-        areas = np.array([triangle_areas(f, m.faces) for f in m.mesh_frames(ts)])
-        if (areas <= 0).any():
-            flipped.append(k)
-    assert len(flipped) <= 3, flipped
+        assert len(flipped_frames(m, ts)) == 0, (k, p["name"])
+        plain = ArapMorph(m.source, m.target, m.triangulation, guard=0)
+        assert plain.guard_rounds == 0 and np.ptp(plain.weights) == 0
+        if len(flipped_frames(plain, ts)):
+            unguarded.append(k)
+            assert m.guard_rounds > 0 and np.ptp(m.weights) > 0
+            assert m.meta["guard_rounds"] == m.guard_rounds
+    assert unguarded, "the guard had nothing to do: this test no longer tests it"
+
+
+def test_guarded_frames_keep_a_margin_on_the_sampled_frames(glyph_pair_list):
+    """After the guard, every triangle's determinant in every sampled frame is at least
+    GUARD_MARGIN of its ideal one, unless the guard ran out of rounds."""
+    ts = np.linspace(0, 1, GUARD_FRAMES)[1:-1]
+    for p in glyph_pair_list[:8]:
+        m = growmorph.morph(p["source"], p["target"], method="arap")
+        assert (m.ideal_determinants(ts) > 0).all()
+        if m.guard_rounds < GUARD_ROUNDS:
+            ratio = m.frame_determinants(ts) / m.ideal_determinants(ts)
+            assert ratio.min() >= GUARD_MARGIN
 
 
 def test_batched_frames_equal_single_frames():
     m = growmorph.morph(star(6), el_shape(), method="arap")
-    ts = [0.1, 0.5, 0.77]
+    # more than two solves' worth of frames, and a part, in no order, the ends among them
+    ts = [0.1, 0.5, 0.77, 0.0, 0.3, 1.0, 0.2, 0.9, 0.6, *np.linspace(0.95, 0.05, 10)]
+    assert len(ts) > 2 * SOLVE_FRAMES
     batch = m.mesh_frames(ts)
     for t, f in zip(ts, batch):
         assert np.abs(m.mesh_frames([t])[0] - f).max() < 1e-12

@@ -4,10 +4,11 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from shapely.geometry import Polygon
+from shapely.geometry import LineString, Polygon
 
 from growmorph.baselines import compatible_triangulation
 from growmorph.baselines._compatible import (
+    UNSHARED,
     _spread_repeats,
     interior_diagonals,
     joint_triangles,
@@ -141,8 +142,8 @@ def test_points_on_one_edge_get_no_chord_between_them(a, b):
 
 
 @st.composite
-def star_shaped(draw, n_max=14):
-    n = draw(st.integers(3, n_max))
+def star_shaped(draw, n_max=14, n_min=3):
+    n = draw(st.integers(n_min, n_max))
     radii = np.array(draw(st.lists(st.floats(0.3, 1.5), min_size=n, max_size=n)))
     jitter = np.array(draw(st.lists(st.floats(0.0, 0.8), min_size=n, max_size=n)))
     a = (np.arange(n) + jitter) * 2 * np.pi / n
@@ -156,3 +157,87 @@ def star_shaped(draw, n_max=14):
 def test_random_star_shaped_pairs(a, b, correspondence_method):
     ct = compatible_triangulation(a, b, correspondence_method)
     check_valid(ct, a, b)
+
+
+def _triangulations(i, j):
+    """Every triangulation of the sub-polygon ``i..j`` as a list of triangles (brute force)."""
+    if j - i < 2:
+        yield []
+        return
+    for m in range(i + 1, j):
+        for left in _triangulations(i, m):
+            for right in _triangulations(m, j):
+                yield [(i, m, j), *left, *right]
+
+
+def _log_bad(ring, tri):
+    a, b, c = ring[list(tri)]
+    area = 0.5 * ((b - a)[0] * (c - a)[1] - (b - a)[1] * (c - a)[0])
+    l2 = ((b - a) ** 2).sum() + ((c - b) ** 2).sum() + ((a - c) ** 2).sum()
+    return np.log(l2 / (4 * np.sqrt(3) * area)) if area > 0 else np.inf
+
+
+def _programme_cost(faces, own, other, va, vb):
+    """The sum joint_triangles minimises for one ring, read from its docstring."""
+    total = 0.0
+    for tri in faces:
+        sides = [(tri[0], tri[1]), (tri[1], tri[2]), (tri[0], tri[2])]
+        if not all(va[s] for s in sides):
+            return np.inf
+        if all(vb[s] for s in sides):
+            total += _log_bad(own, tri) + _log_bad(other, tri)
+        else:
+            total += 2 * _log_bad(own, tri) + UNSHARED
+    return total
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(star_shaped(n_max=8), st.data())
+def test_joint_triangles_are_optimal_by_brute_force(a, data):
+    """Both triangulations minimise their programme's sum over all triangulations (K <= 8)."""
+    k = len(a)
+    b = data.draw(star_shaped(n_max=k, n_min=k))
+    va, vb = interior_diagonals(a), interior_diagonals(b)
+    fa, fb = joint_triangles(a, b)
+    for faces, own, other, v_own, v_other in ((fa, a, b, va, vb), (fb, b, a, vb, va)):
+        best = min(_programme_cost(t, own, other, v_own, v_other)
+                   for t in _triangulations(0, k - 1))
+        got = _programme_cost([tuple(sorted(f)) for f in faces], own, other, v_own, v_other)
+        assert np.isfinite(got) and abs(got - best) <= 1e-9 * max(1.0, abs(best))
+
+
+def test_improvement_leaves_no_bad_triangle_it_could_edit(glyph_pair_list, monkeypatch):
+    """Run to its fixed point, the clean-up (which retries a triangle only after a change
+    near it) leaves no triangle worse than BADNESS that a flip or a collapse would improve."""
+    from growmorph.baselines import _slivers
+
+    monkeypatch.setattr(_slivers, "SWEEPS", 1000)
+    for p in glyph_pair_list[:6]:
+        raw = compatible_triangulation(p["source"], p["target"], improve=False)
+        k = len(raw.boundary)
+        faces, pa, pb, _, _ = _slivers.improve_triangles(raw.faces, raw.source_points,
+                                                         raw.target_points, k)
+        mesh = _slivers._Mesh(faces, pa, pb)
+        worst = np.maximum(_slivers.badness(pa, faces), _slivers.badness(pb, faces))
+        for i in np.flatnonzero(worst > _slivers.BADNESS):
+            f = mesh.faces[i]
+            for e in range(3):
+                u, v = f[e], f[(e + 1) % 3]
+                assert not mesh.try_flip(u, v), (p["name"], f)
+                for c, w in ((u, v), (v, u)):
+                    assert not (c >= k and mesh.try_collapse(c, w)), (p["name"], f)
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(star_shaped(n_max=24))
+def test_corner_filter_refuses_only_what_geos_refuses(ring):
+    """interior_diagonals' quick corner test before GEOS changes nothing: the answer is
+    GEOS's own reading of every chord (inside the polygon, touching its outline nowhere)."""
+    poly = Polygon(ring)
+    ok = interior_diagonals(ring)
+    k = len(ring)
+    for i in range(k):
+        for j in range(i + 2, k - (i == 0)):
+            chord = LineString([ring[i], ring[j]])
+            want = poly.contains(chord) and chord.relate_pattern(poly, "TFF******")
+            assert ok[i, j] == want == ok[j, i], (i, j)
