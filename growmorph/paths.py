@@ -57,7 +57,7 @@ class VertexPaths:
         self.points = points
         self.counts = counts
         self._slopes = None  # PCHIP slopes, computed on first cubic evaluation
-        self._seg = None  # segment table, computed on first evaluation
+        self._seg = None  # linear slot table (_slot_table), built on first large evaluation
         self._inner = None  # inner knot times for small evaluations
 
     @classmethod
