@@ -5,12 +5,17 @@ temporary folder, ``[tool.mutmut]`` there is narrowed to that module and the
 tests that exercise it, ``mutmut run`` makes and tests every mutant, and the
 table gives killed / survived / total. The working tree is never touched.
 
+A mutant that runs past mutmut's time limit (an endless loop) counts as
+killed, as mutmut counts it; "no tests" are mutants in code that no test
+reaches, counted as not killed.
+
 Usage::
 
     python benchmarks/mutation_score.py                 # every module below (long: hours)
     python benchmarks/mutation_score.py certificate geodesic --children 2
     python benchmarks/mutation_score.py certificate --show   # also list the survivors
     python benchmarks/mutation_score.py growing --tests tests/growmorph/test_growing.py
+    python benchmarks/mutation_score.py decompose --timeout-multiplier 4  # endless loops end sooner
 
 A run of ``certificate`` takes about ten minutes on two busy cores.
 """
@@ -40,6 +45,7 @@ MODULES = {
     "decompose": ("growmorph/core_increment/decomposition.py",
                   ["tests/growmorph/test_decompose.py",
                    "tests/growmorph/test_decomposition_known.py",
+                   "tests/growmorph/test_decomposition_mutants.py",
                    "tests/growmorph/test_core_increment.py"]),
     "growing": ("growmorph/core_increment/growing.py",
                 ["tests/growmorph/test_growing.py", "tests/growmorph/test_growing_known.py",
@@ -57,8 +63,13 @@ MODULES = {
 }
 
 
-def narrowed_config(text: str, module: str, tests) -> str:
-    """pyproject.toml with [tool.mutmut] set to one module and its tests."""
+def narrowed_config(text: str, module: str, tests, timeout_multiplier=None) -> str:
+    """pyproject.toml with [tool.mutmut] set to one module and its tests.
+
+    ``timeout_multiplier`` (mutmut's own setting, 15 by default) bounds each
+    mutant to ``(t + 1) * multiplier`` seconds of wall time, ``t`` the time
+    its tests took on the unmutated code.
+    """
     block = (
         "[tool.mutmut]\n"
         'source_paths = ["growmorph"]\n'
@@ -66,6 +77,8 @@ def narrowed_config(text: str, module: str, tests) -> str:
         f"pytest_add_cli_args_test_selection = {json.dumps(list(tests))}\n"
         'pytest_add_cli_args = ["-p", "no:randomly", "-x", "-q"]\n'
     )
+    if timeout_multiplier is not None:
+        block += f"timeout_multiplier = {float(timeout_multiplier)}\n"
     text = re.sub(r"\[tool\.mutmut\][^\[]*", "", text)
     return text.rstrip() + "\n\n" + block
 
@@ -92,7 +105,8 @@ def _limit_memory(gigabytes: float) -> None:
     resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
 
 
-def score(name: str, children: int, show: bool, tests=None, memory_gb: float = 3.0) -> dict:
+def score(name: str, children: int, show: bool, tests=None, memory_gb: float = 3.0,
+          timeout_multiplier=None) -> dict:
     module, default_tests = MODULES[name]
     tests = tests or default_tests
     with tempfile.TemporaryDirectory(prefix="growmorph-mutation-") as tmp:
@@ -100,7 +114,7 @@ def score(name: str, children: int, show: bool, tests=None, memory_gb: float = 3
         shutil.copytree(REPO, work, ignore=shutil.ignore_patterns(".git", "mutants", "out",
                                                                   "__pycache__"))
         cfg = work / "pyproject.toml"
-        cfg.write_text(narrowed_config(cfg.read_text(), module, tests))
+        cfg.write_text(narrowed_config(cfg.read_text(), module, tests, timeout_multiplier))
         t0 = time.perf_counter()
         subprocess.run(["mutmut", "run", "--max-children", str(children)], cwd=work,
                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False,
@@ -123,6 +137,10 @@ def main(argv=None):
     ap.add_argument("--show", action="store_true", help="list the surviving mutants")
     ap.add_argument("--memory", type=float, default=3.0, metavar="GB",
                     help="address space allowed to each mutant (default 3 GB)")
+    ap.add_argument("--timeout-multiplier", type=float, metavar="X",
+                    help="a mutant may run X times as long as its tests on the real code "
+                         "(plus X seconds) before it counts as a timeout (mutmut's default: "
+                         "15); 4 is plenty and keeps endless loops from taking minutes each")
     ap.add_argument("--tests", nargs="+", metavar="PATH",
                     help="run these tests instead of the module's own (e.g. to score an "
                          "older test set)")
@@ -130,14 +148,16 @@ def main(argv=None):
     if shutil.which("mutmut") is None:
         sys.exit("mutmut is not installed: pip install mutmut")
     print(f"{'module':<12} {'mutants':>8} {'killed':>8} {'survived':>9} {'timeout':>8} "
-          f"{'score':>7} {'minutes':>8}")
+          f"{'no tests':>9} {'score':>7} {'minutes':>8}")
     for name in args.modules:
-        s = score(name, args.children, args.show, args.tests, args.memory)
+        s = score(name, args.children, args.show, args.tests, args.memory,
+                  args.timeout_multiplier)
         total = s.get("total", 0)
         killed = s.get("killed", 0) + s.get("timeout", 0)
         pct = 100.0 * killed / total if total else float("nan")
         print(f"{name:<12} {total:>8} {s.get('killed', 0):>8} {s.get('survived', 0):>9} "
-              f"{s.get('timeout', 0):>8} {pct:>6.1f}% {s['seconds'] / 60:>8.1f}", flush=True)
+              f"{s.get('timeout', 0):>8} {s.get('no_tests', 0):>9} {pct:>6.1f}% "
+              f"{s['seconds'] / 60:>8.1f}", flush=True)
 
 
 if __name__ == "__main__":
