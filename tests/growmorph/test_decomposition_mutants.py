@@ -306,20 +306,22 @@ def test_a_part_around_the_core_with_another_part_touching_it_is_refused():
         decompose_rings(square(s=4), lobes)
 
 
+#: A square that reaches a square hole of its own through a slit from its left edge.
+SLIT_HOLE = np.array([[0, 0], [6, 0], [6, 6], [0, 6], [0, 3], [4, 3], [4, 3.5], [5, 3.5],
+                      [5, 2.5], [4, 2.5], [4, 3], [0, 3]], float)
+
+
 def test_a_part_around_the_core_with_a_hole_of_its_own_is_refused():
-    # The source reaches a square hole of its own through a slit from its left
-    # edge; the target lies inside it, away from the hole.
-    a = np.array([[0, 0], [6, 0], [6, 6], [0, 6], [0, 3], [4, 3], [4, 3.5], [5, 3.5],
-                  [5, 2.5], [4, 2.5], [4, 3], [0, 3]], float)
+    # the target lies inside the source, away from the source's hole
+    a = SLIT_HOLE
     with pytest.raises(UnsupportedShapeError,
                        match=r"^a part around the core has several outer outlines$"):
         decompose_rings(a, square(1, 1, 1))
 
 
 def test_a_core_with_a_hole_is_refused():
-    # the target covers the hole the source reaches through its slit
-    a = np.array([[0, 0], [6, 0], [6, 6], [0, 6], [0, 3], [4, 3], [4, 3.5], [5, 3.5],
-                  [5, 2.5], [4, 2.5], [4, 3], [0, 3]], float)
+    # the target covers the source's hole
+    a = SLIT_HOLE
     with pytest.raises(UnsupportedShapeError,
                        match=r"^the core has a hole; this cannot happen for simple polygons$"):
         decompose_rings(a, square(3, 1, 3))

@@ -36,28 +36,31 @@ def assert_valid_domain(sm):
     assert np.array_equal(np.unique(sm.faces), np.arange(len(sm.uv)))
 
 
-def input_edge_pieces(sm):
-    """Supermesh edges on an input edge: the faces on their two sides differ in a face map."""
+def interior_half_edges(sm):
+    """Every interior supermesh edge once: (key, half-edge h, its two faces a and b).
+
+    ``key = min * n + max`` of its vertices; ``h`` indexes the flat corners
+    (edge ``u[h] -> w[h]``).
+    """
     f = sm.faces
     n = len(sm.uv)
     u, w = f.ravel(), np.roll(f, -1, axis=1).ravel()
     key = np.minimum(u, w) * n + np.maximum(u, w)
     order = np.argsort(key, kind="stable")
     same = np.nonzero(key[order][1:] == key[order][:-1])[0]
-    a, b = order[same] // 3, order[same + 1] // 3
+    return key[order][same], order[same], order[same] // 3, order[same + 1] // 3, u, w
+
+
+def input_edge_pieces(sm):
+    """Supermesh edges on an input edge: the faces on their two sides differ in a face map."""
+    key, _, a, b, _, _ = interior_half_edges(sm)
     on = (sm.source_face[a] != sm.source_face[b]) | (sm.target_face[a] != sm.target_face[b])
-    return set(key[order][same][on].tolist())
+    return set(key[on].tolist())
 
 
 def edge_length_on(sm, fmap, points):
     """Total length of the supermesh edges between faces with different ``fmap``."""
-    f = sm.faces
-    n = len(sm.uv)
-    u, w = f.ravel(), np.roll(f, -1, axis=1).ravel()
-    key = np.minimum(u, w) * n + np.maximum(u, w)
-    order = np.argsort(key, kind="stable")
-    same = np.nonzero(key[order][1:] == key[order][:-1])[0]
-    h, a, b = order[same], order[same] // 3, order[same + 1] // 3
+    _, h, a, b, u, w = interior_half_edges(sm)
     on = fmap[a] != fmap[b]
     return np.linalg.norm(points[u[h[on]]] - points[w[h[on]]], axis=1).sum()
 
