@@ -16,11 +16,16 @@ Usage::
     python benchmarks/mutation_score.py certificate --show   # also list the survivors
     python benchmarks/mutation_score.py growing --tests tests/growmorph/test_growing.py
     python benchmarks/mutation_score.py decompose --timeout-multiplier 4  # endless loops end sooner
+    python benchmarks/mutation_score.py geodesic --only '*x__share_knots*' --show  # one function
+
+With ``--only`` only the mutants whose names match (mutmut's name globs) are
+tested and counted; the module's score is that of a full run.
 
 A run of ``certificate`` takes about ten minutes on two busy cores.
 """
 
 import argparse
+import fnmatch
 import json
 import re
 import resource
@@ -39,7 +44,7 @@ MODULES = {
     "certificate": ("growmorph/certificate.py", ["tests/growmorph/test_certificate.py",
                                                   "tests/growmorph/test_certificate_rings.py",
                                                   "tests/growmorph/study/test_study.py"]),
-    "geodesic": ("growmorph/core_increment/geodesic.py", ["tests/growmorph/test_geodesic.py"]),
+    "geodesic": ("growmorph/core_increment/geodesic.py", ["tests/growmorph/test_geodesic*.py"]),
     "auto": ("growmorph/core_increment/auto.py", ["tests/growmorph/test_certificate.py",
                                                   "tests/growmorph/test_core_increment.py"]),
     "decompose": ("growmorph/core_increment/decomposition.py",
@@ -63,6 +68,14 @@ MODULES = {
 }
 
 
+def expand_tests(tests) -> list:
+    """Test paths with any glob (``tests/x/test_geodesic*.py``) expanded, sorted."""
+    out = []
+    for t in tests:
+        out += sorted(str(p.relative_to(REPO)) for p in REPO.glob(t)) if "*" in t else [t]
+    return out
+
+
 def narrowed_config(text: str, module: str, tests, timeout_multiplier=None) -> str:
     """pyproject.toml with [tool.mutmut] set to one module and its tests.
 
@@ -74,7 +87,7 @@ def narrowed_config(text: str, module: str, tests, timeout_multiplier=None) -> s
         "[tool.mutmut]\n"
         'source_paths = ["growmorph"]\n'
         f'only_mutate = ["{module}"]\n'
-        f"pytest_add_cli_args_test_selection = {json.dumps(list(tests))}\n"
+        f"pytest_add_cli_args_test_selection = {json.dumps(expand_tests(tests))}\n"
         'pytest_add_cli_args = ["-p", "no:randomly", "-x", "-q"]\n'
     )
     if timeout_multiplier is not None:
@@ -94,6 +107,22 @@ def print_survivors(work: Path) -> None:
         print(f"--- {mutant}\n{diff.stdout.strip()}\n", flush=True)
 
 
+def matching_stats(work: Path, only) -> dict:
+    """Counts like mutmut's own statistics, over the mutants matching ``only`` only."""
+    res = subprocess.run(["mutmut", "results", "--all", "true"], cwd=work, capture_output=True,
+                         text=True)
+    keys = {"killed": "killed", "survived": "survived", "timeout": "timeout",
+            "no tests": "no_tests"}
+    stats = dict.fromkeys(["total", *keys.values()], 0)
+    for line in res.stdout.splitlines():
+        name, _, status = line.strip().rpartition(": ")
+        if any(fnmatch.fnmatchcase(name, g) for g in only):
+            stats["total"] += 1
+            if status in keys:
+                stats[keys[status]] += 1
+    return stats
+
+
 def _limit_memory(gigabytes: float) -> None:
     """Cap the address space of mutmut and of every mutant it forks.
 
@@ -106,7 +135,7 @@ def _limit_memory(gigabytes: float) -> None:
 
 
 def score(name: str, children: int, show: bool, tests=None, memory_gb: float = 3.0,
-          timeout_multiplier=None) -> dict:
+          timeout_multiplier=None, only=()) -> dict:
     module, default_tests = MODULES[name]
     tests = tests or default_tests
     with tempfile.TemporaryDirectory(prefix="growmorph-mutation-") as tmp:
@@ -116,7 +145,7 @@ def score(name: str, children: int, show: bool, tests=None, memory_gb: float = 3
         cfg = work / "pyproject.toml"
         cfg.write_text(narrowed_config(cfg.read_text(), module, tests, timeout_multiplier))
         t0 = time.perf_counter()
-        subprocess.run(["mutmut", "run", "--max-children", str(children)], cwd=work,
+        subprocess.run(["mutmut", "run", "--max-children", str(children), *only], cwd=work,
                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False,
                        preexec_fn=lambda: _limit_memory(memory_gb))
         seconds = time.perf_counter() - t0
@@ -124,6 +153,8 @@ def score(name: str, children: int, show: bool, tests=None, memory_gb: float = 3
                        stderr=subprocess.DEVNULL, check=False)
         stats_file = work / "mutants" / "mutmut-cicd-stats.json"
         stats = json.loads(stats_file.read_text()) if stats_file.exists() else {}
+        if only:
+            stats = matching_stats(work, only)
         if show:
             print_survivors(work)
     stats["seconds"] = seconds
@@ -144,6 +175,9 @@ def main(argv=None):
     ap.add_argument("--tests", nargs="+", metavar="PATH",
                     help="run these tests instead of the module's own (e.g. to score an "
                          "older test set)")
+    ap.add_argument("--only", nargs="+", default=(), metavar="GLOB",
+                    help="test only the mutants whose names match, e.g. "
+                         "'*x__share_knots*' (see mutmut results for the names)")
     args = ap.parse_args(argv)
     if shutil.which("mutmut") is None:
         sys.exit("mutmut is not installed: pip install mutmut")
@@ -151,7 +185,7 @@ def main(argv=None):
           f"{'no tests':>9} {'score':>7} {'minutes':>8}")
     for name in args.modules:
         s = score(name, args.children, args.show, args.tests, args.memory,
-                  args.timeout_multiplier)
+                  args.timeout_multiplier, args.only)
         total = s.get("total", 0)
         killed = s.get("killed", 0) + s.get("timeout", 0)
         pct = 100.0 * killed / total if total else float("nan")
