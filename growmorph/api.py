@@ -30,7 +30,7 @@ METHODS = {
 }
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _signature(fn):
     """``inspect.signature`` of a method, kept: building it costs a tenth of a simple morph."""
     return inspect.signature(fn)

@@ -232,7 +232,11 @@ def crossing_pairs(ring, scale, period=None):
     return np.column_stack([a[proper], b[proper]])
 
 
-def box_pairs(alo, ahi, blo, bhi, b_order=None):
+#: Below this many (a, b) combinations box_pairs compares every pair at once.
+DENSE_BOX_PAIRS = 4096
+
+
+def box_pairs(alo, ahi, blo, bhi, b_order=None, dense_below: int = DENSE_BOX_PAIRS):
     """Index pairs ``(i, j)`` of the boxes ``a[i]`` and ``b[j]`` that meet.
 
     Boxes are ``(n, 2)`` lower and upper corners; closed boxes, so touching
@@ -241,7 +245,10 @@ def box_pairs(alo, ahi, blo, bhi, b_order=None):
     (strictly after it), which together are the pairs overlapping in x, each
     once; then the y ranges are compared. ``b_order`` is
     ``argsort(blo[:, 0], kind="stable")`` when the caller keeps the b boxes
-    for many queries.
+    for many queries. Fewer than ``dense_below`` combinations are compared
+    all at once instead: for the small queries of geodesic growth (a median
+    of 15 segments against 23 edges) the sweep's dozen numpy calls cost more
+    than the whole table. Pairs come in no particular order.
 
     Examples
     --------
@@ -265,6 +272,11 @@ def box_pairs(alo, ahi, blo, bhi, b_order=None):
 
     if not len(alo) or not len(blo):
         return np.empty(0, np.int64), np.empty(0, np.int64)
+    if len(alo) * len(blo) < dense_below:
+        meet = ((alo[:, None, 0] <= bhi[None, :, 0]) & (blo[None, :, 0] <= ahi[:, None, 0])
+                & (alo[:, None, 1] <= bhi[None, :, 1]) & (blo[None, :, 1] <= ahi[:, None, 1]))
+        i, j = np.nonzero(meet)
+        return i.astype(np.int64), j.astype(np.int64)
     i1, j1 = starts_within(alo, ahi, blo, b_order)
     j2, i2 = starts_within(blo, bhi, alo)
     strict = alo[i2, 0] > blo[j2, 0]  # ties are in the first half already

@@ -342,15 +342,15 @@ def _boundary_cycles(arr: Arrangement, comp, exclude=frozenset()) -> list:
         if h0 in used:
             continue
         cyc = [h0[0]]
-        u, v = h0
-        used.add(h0)
+        u, v = h0  # h0 itself is never looked up again: the walk stops on it
         while True:
             cands = out[v]
             if len(cands) == 1:
                 w = cands[0]
-            else:  # a pinch vertex: the first edge clockwise from the way back
+            else:  # a pinch vertex: the first edge clockwise from the way back (never
+                # the way back itself: (v, u) is not a boundary edge when (u, v) is)
                 back = p[u] - p[v]
-                w = min(cands, key=lambda c: (-_angle_ccw(back, p[c] - p[v])) % (2 * pi) or 2 * pi)
+                w = min(cands, key=lambda c: (-_angle_ccw(back, p[c] - p[v])) % (2 * pi))
             if (v, w) == h0:
                 break
             cyc.append(v)

@@ -99,17 +99,21 @@ def test_thin_shapes_are_fine_and_one_piece_is_a_polygon():
         as_ring(MultiPolygon())
 
 
-def test_box_pairs_are_exactly_the_boxes_that_meet():
+@pytest.mark.parametrize("dense_below, most", [(0, 30), (10**9, 30), (None, 120)])
+def test_box_pairs_are_exactly_the_boxes_that_meet(dense_below, most):
+    # the sweep alone, the table alone, and the default's mix of both
     from growmorph.geometry import box_pairs
 
+    options = {} if dense_below is None else {"dense_below": dense_below}
     rng = np.random.default_rng(11)
     for trial in range(60):
-        na, nb = rng.integers(0, 30, 2)
+        na, nb = rng.integers(0, most, 2)
         alo = np.round(rng.uniform(0, 10, (na, 2)), 1)  # ties and touching on purpose
         ahi = alo + np.round(rng.uniform(0, 3, (na, 2)), 1)
         blo = np.round(rng.uniform(0, 10, (nb, 2)), 1)
         bhi = blo + np.round(rng.uniform(0, 3, (nb, 2)), 1)
-        i, j = box_pairs(alo, ahi, blo, bhi)
+        i, j = box_pairs(alo, ahi, blo, bhi, **options)
+        assert i.dtype == np.int64 and j.dtype == np.int64
         got = list(zip(i.tolist(), j.tolist()))
         want = {(x, y) for x in range(na) for y in range(nb)
                 if alo[x, 0] <= bhi[y, 0] and blo[y, 0] <= ahi[x, 0]
@@ -321,7 +325,8 @@ def test_box_pairs_of_no_boxes():
 
     none = np.empty((0, 2))
     some = np.array([[0.0, 0.0]])
-    for i, j in (box_pairs(none, none, some, some + 1), box_pairs(some, some + 1, none, none)):
+    for i, j in (box_pairs(none, none, some, some + 1), box_pairs(some, some + 1, none, none),
+                 box_pairs(none, none, some, some + 1, dense_below=0)):
         assert i.shape == (0,) and j.shape == (0,)
         assert i.dtype == np.int64 and j.dtype == np.int64
 
