@@ -31,9 +31,16 @@ METHODS = {
 
 
 @functools.cache
-def _signature(fn):
-    """``inspect.signature`` of a method, kept: building it costs a tenth of a simple morph."""
-    return inspect.signature(fn)
+def _keywords(fn):
+    """The option names ``fn`` takes after source and target (None: any, it has ``**``).
+
+    Kept per method: checking names against a set costs a microsecond, where
+    ``inspect.Signature.bind`` cost a quarter of a simple morph.
+    """
+    params = list(inspect.signature(fn).parameters.values())[2:]
+    if any(p.kind is p.VAR_KEYWORD for p in params):
+        return None
+    return frozenset(p.name for p in params if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY))
 
 
 def morph(source, target, method: str = DEFAULT_METHOD, **options) -> Morph:
@@ -79,8 +86,12 @@ def morph(source, target, method: str = DEFAULT_METHOD, **options) -> Morph:
         raise InvalidOptionError(
             f"method: expected one of {sorted(METHODS)}, got {method!r}"
         ) from None
-    try:  # check the option names first, so that a TypeError inside is a bug, not a user error
-        _signature(fn).bind(source, target, method=method, **options)
-    except TypeError as err:
-        raise InvalidOptionError(f"method {method!r}: {err}") from err
+    # check the option names first, so that a TypeError inside is a bug, not a user error
+    known = _keywords(fn)
+    unknown = [] if known is None else sorted(set(options) - known)
+    if unknown:
+        takes = sorted(known - {"method"})
+        raise InvalidOptionError(
+            f"method {method!r}: unknown option {unknown[0]!r}; it takes "
+            + (", ".join(takes) if takes else "no options"))
     return fn(source, target, method=method, **options)

@@ -23,6 +23,28 @@ def test_unknown_method_lists_the_known_ones():
         growmorph.morph(square(), square(1, 1), method="flubber")
 
 
+@pytest.mark.parametrize("method, option, takes", [
+    ("perimeter", "foo", "it takes core, interpolation, part_methods, projection_steps, "
+                         "resample, schedule, timing"),
+    ("linear", "steps", "it takes no options"),
+])
+def test_an_unknown_option_is_named_with_what_the_method_takes(method, option, takes):
+    with pytest.raises(InvalidOptionError) as err:
+        growmorph.morph(square(), square(1, 1), method=method, **{option: 1})
+    assert str(err.value) == f"method {method!r}: unknown option {option!r}; {takes}"
+
+
+def test_a_type_error_inside_a_method_is_not_an_option_error(monkeypatch):
+    import growmorph.api as api
+
+    def broken(source, target, method="linear"):
+        raise TypeError("a bug")
+
+    monkeypatch.setitem(api.METHODS, "linear", broken)
+    with pytest.raises(TypeError, match="a bug"):
+        growmorph.morph(square(), square(1, 1), method="linear")
+
+
 def test_at_scalar_and_array_and_frames_of_times():
     m = growmorph.morph(square(), square(1, 1))
     assert m.at(0.3).shape == (m.n_vertices, 2)
