@@ -42,11 +42,19 @@ vertices): the exact search some two thirds (20 000-50 000 box pairs and
 3 000-14 000 contact roots per morph, most of them vertices that meet an
 edge's end at a knot: stacked vertices parting, or born at one point, which
 are contacts but no crossings), the sampled frames most of the rest
-(evaluating 199 frames and GEOS ``is_valid``, which takes the frames with
-their repeated vertices as they are), the endpoint test a few per cent.
-The narrow phase works on complex numbers ``x + iy`` (one numpy pass per
-operation where ``(n, 2)`` arrays take several), the knot search is laid
-out once per morph, and a contact seen by two pieces is tested once.
+(evaluating 199 frames and GEOS's simplicity test of each, which takes
+the frames with their repeated vertices as they are), the endpoint test a
+few per cent. The narrow phase works on complex numbers ``x + iy`` (one
+numpy pass per operation where ``(n, 2)`` arrays take several), the knot
+search is laid out once per morph, and a contact seen by two pieces is
+tested once.
+
+Two ways to go further were measured and left: sampling GEOS only near
+contacts found by the exact search covers most frames of growth morphs
+anyway (stacked vertices that agree only to rounding, which GEOS does see,
+touch their neighbours' edges over whole pieces); and more time slabs do
+not cut the box pairs, since a front of N vertices sweeping a part of
+width L with spacing h gives about N L / h pairs for any number of slabs.
 """
 
 from typing import NamedTuple
@@ -410,17 +418,24 @@ def invalid_frames(frames) -> np.ndarray:
 
     Repeated consecutive vertices (stacked growth vertices) do not count;
     what remains must be a valid polygon: no crossing, no touching, no
-    zero-width spike, at least three distinct vertices. GEOS's validity
-    test already ignores repeated consecutive vertices (its noding drops
-    zero-length segments and its too-few-points test counts distinct
-    ones), so the frames go to it as they are: the same answer on every
-    frame of the dev corpus's morphs, valid or not, in about half the time
-    of dropping the repeats first (a test pins this).
+    zero-width spike, at least three distinct vertices. For one ring that
+    is GEOS's simplicity test of the ring (``is_simple``: no two edges meet
+    but neighbours at their shared vertex) plus "not collapsed to one
+    point", which ``is_simple`` passes; it skips the topology graph that
+    ``is_valid`` builds (three quarters of the time), with the same verdict on
+    every frame of every method on the dev corpus (95 520 frames, 45 068 of
+    them invalid) and on random small-grid rings (tests pin both). Repeats
+    need not be dropped first: GEOS's noding drops zero-length segments
+    itself (a test pins this too).
     """
     f = np.asarray(frames, dtype=np.float64)
     if f.shape[1] < 3:
         return np.ones(f.shape[0], bool)
-    return ~shapely.is_valid(shapely.polygons(f))
+    finite = np.isfinite(f).all(axis=(1, 2))
+    out = ~finite
+    g = f if finite.all() else f[finite]
+    out[finite] = ~shapely.is_simple(shapely.linearrings(g)) | (g == g[:, :1]).all(axis=(1, 2))
+    return out
 
 
 def validity(morph, frames: int = 201) -> Validity:

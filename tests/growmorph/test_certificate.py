@@ -207,6 +207,22 @@ def test_an_endpoint_off_the_input_by_a_little_is_not_certified():
     assert validity(exact).certified
 
 
+def test_a_frame_collapsed_to_one_point_or_not_finite_is_invalid():
+    point = np.zeros((4, 2))
+    nan = np.array([[0, 0], [1, 0], [np.nan, 1]], float)
+    tri = np.array([[0, 0], [1, 0], [0, 1]], float)
+    assert invalid_frames(np.stack([point, point + 1, point])).tolist() == [True] * 3
+    assert invalid_frames(np.stack([tri, nan, tri])).tolist() == [False, True, False]
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.tuples(st.integers(0, 4), st.integers(0, 4)), min_size=3, max_size=10))
+def test_the_verdict_is_geos_validity_of_the_polygon(points):
+    # small grids: touching, spikes, collinear runs, crossings and collapses
+    ring = np.array(points, float)
+    assert invalid_frames(ring[None]).tolist() == [not shapely.is_valid(shapely.polygons(ring))]
+
+
 def test_two_distinct_points_repeated_make_an_invalid_frame():
     line = np.array([[0, 0], [0, 0], [1, 0], [1, 0], [0, 0]], float)
     spike_apex_twice = np.array([[0, 0], [2, 0], [3, 0], [3, 0], [2, 0], [2, 2], [0, 2]], float)
