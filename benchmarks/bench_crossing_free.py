@@ -48,7 +48,7 @@ from shapely.geometry import Polygon
 from shapely.validation import explain_validity
 
 import growmorph
-from growmorph import crossing_frames, invalid_frames
+from growmorph import crossing_frames
 from growmorph.study.datasets import glyph_pairs, load_pairs
 
 HERE = Path(__file__).resolve().parent
@@ -99,6 +99,14 @@ def dedup(ring):
     return ring[keep] if keep.any() else ring[:1]
 
 
+def geos_invalid(frames):
+    """The quality standard itself, independent of the certificate's shortcuts: each
+    frame with its repeated vertices dropped must be a valid polygon for GEOS."""
+    rings = [dedup(f) for f in frames]
+    polys = [Polygon(r) if len(r) >= 3 else None for r in rings]
+    return np.array([p is None or not p.is_valid for p in polys])
+
+
 def end_error(ring, shape):
     """Area of the symmetric difference of the frame's region and the shape, over its area."""
     region = shapely.make_valid(Polygon(dedup(ring))) if len(dedup(ring)) >= 3 else Polygon()
@@ -107,7 +115,7 @@ def end_error(ring, shape):
 
 def score(frames, source, target):
     """Quality of one ``(201, M, 2)`` stack: crossing, invalid, endpoint error, first bad frame."""
-    inner_bad = invalid_frames(frames)[1:-1]
+    inner_bad = geos_invalid(frames)[1:-1]
     crossing = bool(crossing_frames(frames).any())
     err = max(end_error(frames[0], Polygon(source)), end_error(frames[-1], Polygon(target)))
     row = {"crossing": crossing, "invalid": bool(inner_bad.any()), "end_error": err,

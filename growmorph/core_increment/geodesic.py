@@ -47,6 +47,7 @@ could be shorter than the straight one are tested.
 """
 
 import numpy as np
+from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
 
 from ..geometry import box_pairs
@@ -380,9 +381,14 @@ def _shortest(d0, w):
     """
     r = len(d0)
     if r > _DENSE_NODES:
-        graph = np.zeros((r + 1, r + 1))
-        graph[0, 1:] = np.where(np.isfinite(d0), np.maximum(d0, TINY), 0.0)
-        graph[1:, 1:] = np.where(np.isfinite(w), np.maximum(w, TINY), 0.0)
+        # a sparse graph built from its edges: scipy reads the entries of a dense
+        # graph below about 1e-8 as "no edge", so a small part would lose them all
+        src = np.flatnonzero(np.isfinite(d0))
+        i, j = np.nonzero(np.isfinite(w))
+        rows = np.concatenate([np.zeros(len(src), np.int64), 1 + i])
+        cols = np.concatenate([1 + src, 1 + j])
+        vals = np.maximum(np.concatenate([d0[src], w[i, j]]), TINY)
+        graph = csr_matrix((vals, (rows, cols)), shape=(r + 1, r + 1))
         dist, pred = dijkstra(graph, directed=True, indices=0, return_predecessors=True)
         return dist[1:], np.where(pred[1:] > 0, pred[1:] - 1, -1)
     dist = np.asarray(d0, np.float64).copy()
@@ -423,7 +429,9 @@ def geodesic(c1, c0, closed: bool = False, spacing: float | None = None,
     ----------
     c1 : (n1 + 2, 2) float64
         The free chain from ``v_I0`` to ``v_I1`` (for ``closed``: the cut
-        chain of a part around the whole core, as :mod:`.decomposition` gives it).
+        chain of a part around the whole core, as :mod:`.decomposition` gives it:
+        it starts on the cut, so the first outer vertex's nearest core point is
+        ``c0[0]``; the C0 corners are placed along the front from there).
     c0 : (n0 + 2, 2) float64
         The contact chain (for ``closed``: the core ring, closed).
     closed : bool
@@ -471,10 +479,9 @@ def geodesic(c1, c0, closed: bool = False, spacing: float | None = None,
     c0_idx = region.locate(c0)
     c0_agrees = bool(region.next[c0_idx[0]] == c0_idx[1])
     source = _Source(c0, region, (region.wedge_out[c0_idx], region.wedge_in[c0_idx]), c0_agrees)
-    on_c0 = np.zeros(len(region.v), bool)
-    on_c0[c0_idx] = True
+    # reflex vertices of C0 are nodes too (at distance 0): a point that sees
+    # C0 only through such a corner (a reflex end of C0) bends there
     nodes = region.reflex()
-    nodes = nodes[~on_c0[nodes]]
     if closed:
         chain = np.vstack([outer, outer[:1]])
     else:
