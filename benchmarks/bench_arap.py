@@ -7,7 +7,10 @@ On the dev corpus (pairs superimposed at their centroids, as in
    201 frames, same crossing test): pairs with a proper crossing of the
    outline in an inner frame, pairs whose end frames are not the inputs
    (> 1e-9 of the area), errors; for ``arap`` also pairs with a triangle of
-   the compatible triangulation flat or flipped in some frame;
+   the compatible triangulation flat or flipped in some frame, pairs whose
+   flip guard stopped with a triangle below its margin (``exhausted``) and
+   the largest end gap (the solve at t = 0 and 1 against the inputs,
+   relative to the size; ``meta["end_gap"]``);
 2. rotated copies (every source turned by 2 radians and moved): the largest
    change of any pairwise distance of the mesh at t = 1/2, relative to the size;
 3. speed: setup (correspondence, compatible triangulation, factorisation and
@@ -42,7 +45,8 @@ CLOCK = time.process_time
 
 
 def quality(pairs):
-    rows = {m: {"cross": 0, "inexact": 0, "errors": 0, "flipped": 0} for m in METHODS}
+    rows = {m: {"cross": 0, "inexact": 0, "errors": 0, "flipped": 0, "exhausted": 0,
+                "end_gap": 0.0} for m in METHODS}
     ts = np.linspace(0, 1, FRAMES)
     for p in pairs:
         for method in METHODS:
@@ -58,6 +62,8 @@ def quality(pairs):
             if method == "arap":
                 areas = np.array([triangle_areas(x, m.faces) for x in m.mesh_frames(ts)])
                 rows[method]["flipped"] += bool((areas <= 0).any())
+                rows[method]["exhausted"] += m.meta["guard_exhausted"]
+                rows[method]["end_gap"] = max(rows[method]["end_gap"], m.meta["end_gap"])
     return rows
 
 
@@ -119,11 +125,14 @@ def main(argv=None):
     print(f"{len(pairs)} pairs, centred; {FRAMES} frames per morph\n")
     rows = quality(pairs)
     print("1. quality (pairs)")
-    print(f"{'method':<12} {'cross':>6} {'inexact':>8} {'errors':>7} {'flipped':>8}")
+    print(f"{'method':<12} {'cross':>6} {'inexact':>8} {'errors':>7} {'flipped':>8} "
+          f"{'exhausted':>9} {'end gap':>8}")
     for m in METHODS:
         r = rows[m]
-        flipped = str(r["flipped"]) if m == "arap" else "-"
-        print(f"{m:<12} {r['cross']:>6} {r['inexact']:>8} {r['errors']:>7} {flipped:>8}")
+        mine = ((str(r["flipped"]), str(r["exhausted"]), f"{r['end_gap']:.0e}") if m == "arap"
+                else ("-", "-", "-"))
+        print(f"{m:<12} {r['cross']:>6} {r['inexact']:>8} {r['errors']:>7} {mine[0]:>8} "
+              f"{mine[1]:>9} {mine[2]:>8}")
     print(f"\n2. rotated copies (turned 2 rad): largest change of a mesh distance at t = 1/2, "
           f"relative to the size: {rotated(pairs):.1e}")
     print("\n3. speed (ms of CPU time): setup = morph(), of which corr = the sederberg "

@@ -12,8 +12,9 @@ interpolated. They are made here as the thesis describes:
    partners (it repeats the vertex); a polygon with a repeated vertex has
    an edge of length zero and no triangulation, so the repeats are spread:
    of a run of equal points the middle one stays the vertex, the others
-   move onto the polygon's edges on either side, at the run's common
-   parameter (below). Every pair is still a pair of the correspondence,
+   move onto the polygon's edges on either side, each at its own pair's
+   parameter ``u_k`` (linear in ``u`` between the neighbouring vertices,
+   :func:`_spread_repeats`). Every pair is still a pair of the correspondence,
    and each polygon keeps all its own vertices; a point moved onto an edge
    lies on the outline, so the outline is unchanged as a region.
 2. **Triangulations.** Each polygon (its ``K`` points, some on edges) is
