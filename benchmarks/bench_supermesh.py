@@ -29,6 +29,14 @@ grids laid on one square without any parametrisation (the identity): the
 crossing density of two aligned grids, what no parametrisation of the disc
 beats by much.
 
+Both tables show each case without and with vertex snapping
+(``mesh3d.vertex_snapping``; column 'snap': the reach as a fraction of the
+shortest edge, 0: off, 0.5: the default of ``supermesh`` and
+``mesh3d.morph``): interior target vertices near a source vertex in the
+domain are moved onto it, so ``S_i`` grows and the nearly parallel edges
+around them stop crossing (``X`` falls); the surfaces do not move, so the
+tiling stays exact.
+
 Usage: ``python benchmarks/bench_supermesh.py [--runs N]``
 """
 
@@ -41,6 +49,10 @@ from mesh3d.feature_edges import drop_artificial_vertices
 from mesh3d.mesh import boundary_loop
 from mesh3d.overlay import overlay_triangulations, supermesh
 from mesh3d.samples import terrain_disc
+from mesh3d.vertex_snapping import DEFAULT_FRACTION
+
+#: The snapping reaches compared: off (the overlay before snapping) and the default.
+SNAPS = (0.0, DEFAULT_FRACTION)
 
 
 def cap(subdivisions, z):
@@ -132,9 +144,9 @@ GRID_CELLS = {"terrains 3.1k / 3.1k": 45, "terrains 12.8k / 12.5k": 91}
 
 
 def structure_table(cases):
-    head = (f"{'case':24s} {'weights':10s} {'Fa+Fb':>6s} {'X':>6s} {'C':>4s} {'S_i':>4s} "
-            f"{'S_b':>4s} {'identity':>8s} {'faces':>7s} {'ratio':>5s} {'X/(Fa+Fb)':>9s} "
-            f"{'dropped':>7s} {'ratio':>5s} {'drop s':>6s}")
+    head = (f"{'case':24s} {'weights':10s} {'snap':>4s} {'Fa+Fb':>6s} {'X':>6s} {'C':>4s} "
+            f"{'S_i':>4s} {'S_b':>4s} {'identity':>8s} {'faces':>7s} {'ratio':>5s} "
+            f"{'X/(Fa+Fb)':>9s} {'cpu s':>5s} {'dropped':>7s} {'ratio':>5s} {'drop s':>6s}")
     print("\nwhere the faces come from (faces = Fa + Fb + 2X + 2C - 2S_i - S_b + 2)")
     print(head)
     print("-" * len(head))
@@ -143,14 +155,18 @@ def structure_table(cases):
         for weights in ("mean-value", "tutte"):
             if weights == "tutte" and name not in GRID_CELLS:
                 continue
-            sm = supermesh(A, B, weights=weights)
-            X, C, si, sb, total = face_budget(sm, A, B)
-            t0 = time.process_time()
-            clean, rem = drop_artificial_vertices(sm, A[1], B[1])
-            took = time.process_time() - t0
-            print(f"{name:24s} {weights:10s} {nf:6d} {X:6d} {C:4d} {si:4d} {sb:4d} {total:8d} "
-                  f"{len(sm.faces):7d} {len(sm.faces) / nf:5.2f} {X / nf:9.3f} {rem.removed:7d} "
-                  f"{len(clean.faces) / nf:5.2f} {took:6.2f}")
+            for snap in SNAPS:
+                t0 = time.process_time()
+                sm = supermesh(A, B, weights=weights, snap=snap)
+                merge = time.process_time() - t0
+                X, C, si, sb, total = face_budget(sm, A, B)
+                t0 = time.process_time()
+                clean, rem = drop_artificial_vertices(sm, A[1], B[1])
+                took = time.process_time() - t0
+                print(f"{name:24s} {weights:10s} {snap:4.2f} {nf:6d} {X:6d} {C:4d} {si:4d} "
+                      f"{sb:4d} {total:8d} {len(sm.faces):7d} {len(sm.faces) / nf:5.2f} "
+                      f"{X / nf:9.3f} {merge:5.2f} {rem.removed:7d} {len(clean.faces) / nf:5.2f} "
+                      f"{took:6.2f}")
         n = GRID_CELLS.get(name)
         if n:
             ua, fa = square_grid(n)
@@ -158,12 +174,13 @@ def structure_table(cases):
             ov = overlay_triangulations(ua, fa, ub, fb)
             nf2 = len(fa) + len(fb)
             X = len(ov.crossing_edges)
-            print(f"{'  same grids, one square':24s} {'identity':10s} {nf2:6d} {X:6d} "
+            print(f"{'  same grids, one square':24s} {'identity':10s} {'':4s} {nf2:6d} {X:6d} "
                   f"{'':4s} {'':4s} {'':4s} {'':8s} {len(ov.faces):7d} "
-                  f"{len(ov.faces) / nf2:5.2f} {X / nf2:9.3f}")
-    print("'identity': the right-hand side, equal to 'faces'; 'dropped': artificial vertices "
-          "removed exactly (crossings with split-face fan edges, centroids), then the 'ratio' "
-          "left and the CPU seconds that took; 'same grids, one square': the n x n and "
+                  f"{len(ov.faces) / nf2:5.2f} {X / nf2:9.3f} {'':5s}")
+    print("'identity': the right-hand side, equal to 'faces'; 'cpu s': process time of that "
+          "one merge (parametrisations, snapping, overlay, supermesh); 'dropped': artificial "
+          "vertices removed exactly (crossings with split-face fan edges, centroids), then "
+          "the 'ratio' left and the CPU seconds that took; 'same grids, one square': the n x n and "
           "(n - 1) x (n - 1) grids of the unit square (alternating diagonals) overlaid as "
           "they are, no parametrisation")
 
@@ -180,25 +197,21 @@ def main(argv=None):
          terrain_disc("topobathy.npz", 90)),
     ]
     assert set(GRID_CELLS) <= {name for name, _, _ in cases}
-    head = (f"{'case':24s} {'faces A+B':>10s} {'super':>7s} {'ratio':>5s} {'cross':>6s} "
-            f"{'merge s':>8s} {'(cpu)':>6s} {'shapely s':>9s} {'(cpu)':>6s} {'speedup':>7s} "
-            f"{'tiling':>8s} {'off':>8s} "
-            f"{'flip':>4s} {'min area':>8s}")
+    head = (f"{'case':24s} {'snap':>4s} {'faces A+B':>10s} {'super':>7s} {'ratio':>5s} "
+            f"{'cross':>6s} {'moved':>5s} {'merge s':>8s} {'(cpu)':>6s} {'shapely s':>9s} "
+            f"{'(cpu)':>6s} {'speedup':>7s} {'tiling':>8s} {'off':>8s} {'flip':>4s} "
+            f"{'min area':>8s}")
     import os
 
     print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
     print(head)
     print("-" * len(head))
     for name, A, B in cases:
-        t, c, sm = median_time(lambda A=A, B=B: supermesh(A, B), args.runs)
-        tb, cb, _ = median_time(lambda sm=sm, A=A, B=B: shapely_clip(sm, A, B), args.runs)
-        tiling, off, flips, min_area = quality(sm, A, B)
-        nf = len(A[1]) + len(B[1])
-        print(f"{name:24s} {nf:10d} {len(sm.faces):7d} {len(sm.faces) / nf:5.2f} "
-              f"{sm.n_crossings:6d} {t:8.3f} {c:6.3f} {tb:9.3f} {cb:6.3f} {tb / t:7.2f} "
-              f"{tiling:8.1e} {off:8.1e} "
-              f"{flips:4d} {min_area:8.1e}")
-    print(f"\nmedian of {args.runs} runs; 'merge' = both parametrisations + overlay + supermesh; "
+        for snap in SNAPS:
+            run_case(name, A, B, snap, args.runs)
+    print(f"\nmedian of {args.runs} runs; 'snap': the reach of vertex snapping (0: off); "
+          "'moved': target vertices snapped; "
+          "'merge' = both parametrisations (+ snapping) + overlay + supermesh; "
           "'shapely' = STRtree query + GEOS intersection of every overlapping pair of "
           "parametric triangles (the same parametrisations); '(cpu)': process time; "
           "'speedup': shapely / merge, wall clock; 'tiling': worst relative error of an input "
@@ -206,6 +219,17 @@ def main(argv=None):
           "supermesh faces with area <= 0 in the domain; 'min area': the smallest (the "
           "domain's is ~pi)")
     structure_table(cases)
+
+
+def run_case(name, A, B, snap, runs):
+    """One row of the speed table: merge and shapely times, size, exactness."""
+    t, c, sm = median_time(lambda: supermesh(A, B, snap=snap), runs)
+    tb, cb, _ = median_time(lambda: shapely_clip(sm, A, B), runs)
+    tiling, off, flips, min_area = quality(sm, A, B)
+    nf = len(A[1]) + len(B[1])
+    print(f"{name:24s} {snap:4.2f} {nf:10d} {len(sm.faces):7d} {len(sm.faces) / nf:5.2f} "
+          f"{sm.n_crossings:6d} {sm.n_snapped:5d} {t:8.3f} {c:6.3f} {tb:9.3f} {cb:6.3f} "
+          f"{tb / t:7.2f} {tiling:8.1e} {off:8.1e} {flips:4d} {min_area:8.1e}")
 
 
 if __name__ == "__main__":

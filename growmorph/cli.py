@@ -470,7 +470,7 @@ def cmd_mesh(args):
     if args.anchor is not None:
         _check_anchor(args.anchor, (da, db), inputs)
     try:
-        m = mesh3d.morph(a, b, anchor=args.anchor, weights=args.weights,
+        m = mesh3d.morph(a, b, anchor=args.anchor, weights=args.weights, snap=args.snap,
                          pn_triangles=args.pn, flip_edges=args.flip,
                          feature_angle=args.feature_angle, approximate=args.approximate)
     except mesh3d.ParametrizationError as err:
@@ -647,6 +647,11 @@ def _parser():
                         "that best matches the boundaries)")
     p.add_argument("--weights", default="mean-value", choices=MESH_WEIGHTS,
                    help="weights of the planar parametrisations (default mean-value)")
+    p.add_argument("--snap", type=_checked(opt.number, "snap", 0.0, 1.0), default=0.5,
+                   metavar="F",
+                   help="snap target vertices onto source vertices nearer than F times the "
+                        "shortest edge in the parametric domain (fewer faces, exact tiling; "
+                        "default 0.5, 0: off)")
     p.add_argument("--pn", action="store_true",
                    help="place new vertices on PN triangles of the input faces (curved)")
     p.add_argument("--flip", action="store_true",

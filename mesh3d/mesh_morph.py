@@ -16,6 +16,7 @@ from growmorph.morphs import PathMorph
 from growmorph.paths import VertexPaths
 
 from .overlay import Supermesh, supermesh
+from .vertex_snapping import DEFAULT_FRACTION
 
 __all__ = ["MeshMorph", "morph"]
 
@@ -41,7 +42,7 @@ class MeshMorph(PathMorph):
     meta : dict
         ``source_face``, ``target_face`` (M,) int64: the face maps;
         ``uv`` (N, 2): the vertices in the parametric domain; ``offset``,
-        ``n_crossings``, ``source_vertex``, ``target_vertex``.
+        ``n_crossings``, ``n_snapped``, ``source_vertex``, ``target_vertex``.
     """
 
     def __init__(self, sm: Supermesh, source, target, source_faces, target_faces,
@@ -50,7 +51,7 @@ class MeshMorph(PathMorph):
         paths = VertexPaths(np.tile([0.0, 1.0], (n, 1)),
                             np.stack([sm.source_points, sm.target_points], axis=1))
         meta = {"source_face": sm.source_face, "target_face": sm.target_face, "uv": sm.uv,
-                "offset": sm.offset, "n_crossings": sm.n_crossings,
+                "offset": sm.offset, "n_crossings": sm.n_crossings, "n_snapped": sm.n_snapped,
                 "source_vertex": sm.source_vertex, "target_vertex": sm.target_vertex}
         super().__init__(source, target, paths, "topology-merging", "linear", meta)
         self.supermesh = sm
@@ -161,9 +162,9 @@ def _trimesh_colors(mesh):
     return None
 
 
-def morph(source, target, anchor=None, *, weights="mean-value", face_attributes=None,
-          corner_attributes=None, pn_triangles=False, flip_edges=False, feature_angle=None,
-          approximate="target") -> MeshMorph:
+def morph(source, target, anchor=None, *, weights="mean-value", snap=DEFAULT_FRACTION,
+          face_attributes=None, corner_attributes=None, pn_triangles=False, flip_edges=False,
+          feature_angle=None, approximate="target") -> MeshMorph:
     """Morph one disc mesh into another by topology merging (thesis chapter 4).
 
     Parameters
@@ -175,6 +176,17 @@ def morph(source, target, anchor=None, *, weights="mean-value", face_attributes=
         A source and a target boundary vertex that must meet.
     weights : {'mean-value', 'tutte', 'harmonic'}
         Of the parametrisations.
+    snap : float
+        On by default (0.5): interior target vertices closer in the
+        parametric domain than ``snap`` times the shortest edge at either
+        vertex are moved onto the source vertex, so the two become one
+        shared vertex and the nearly parallel edges around it stop crossing
+        (:mod:`mesh3d.vertex_snapping`). Only the correspondence moves, not
+        the surfaces: the tiling stays exact and no parametric triangle
+        flips (a snap that would flip one, or shrink it below a quarter of
+        its area, is refused). It lowers the face count (4.93x -> 3.10x the
+        inputs' faces on the benchmark's 13k-face terrain pair). 0: off, the
+        overlay of the two parametrisations as they are.
     face_attributes : dict, optional
         ``{name: (source_values (Fa, ...), target_values (Fb, ...))}``:
         discrete per-face attributes (material ids, face colours).
@@ -217,7 +229,7 @@ def morph(source, target, anchor=None, *, weights="mean-value", face_attributes=
     >>> m.faces.shape, m.frames(3).shape, float(m.at(0)[:, 2].max()), float(m.at(1)[:, 2].max())
     ((3, 3), (3, 4, 3), 0.0, 0.5)
     """
-    sm = supermesh(source, target, anchor=anchor, weights=weights)
+    sm = supermesh(source, target, anchor=anchor, weights=weights, snap=snap)
     from .mesh import as_arrays
 
     Va, Fa = as_arrays(source)

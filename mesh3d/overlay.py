@@ -8,6 +8,9 @@ with one shared boundary polygon, then overlaid there:
    loop's vertices, so both meshes have the same boundary polygon, vertex for
    vertex, with bit-identical coordinates. A split face is a fan on the split
    edge; a face with two split edges gets a vertex at its centroid.
+   Interior target vertices near a source vertex in the domain are then
+   moved onto it when no target triangle flips (:mod:`mesh3d.vertex_snapping`;
+   ``snap``): shared vertices instead of slivers and crossings.
 2. *Vertex-place correspondence* (3.7.1): every vertex of one mesh is located
    in the other: a float hint (a uniform grid of the faces) accepted by exact
    orientation tests, else by walking along a straight line from the
@@ -56,6 +59,7 @@ from .mesh import check_disc, unique_edges
 from .parametrization import WEIGHTS, _solve, align_boundaries, boundary_fractions
 from .predicates import CCW_ERRBOUND_A as _BOUND
 from .predicates import orient, orient2d, orient2d_xy
+from .vertex_snapping import DEFAULT_FRACTION, snap_to_vertices
 
 __all__ = ["PlanarOverlay", "Supermesh", "overlay_triangulations", "supermesh"]
 
@@ -615,14 +619,17 @@ def _edge_index(edges, pairs, n):
 
 
 def _edges_to_walk(A, B, a_edges, loc_a, loc_b):
-    """Edges of A that need a walk through B: an end on a B edge, both ends on
-    B vertices, or a B vertex on the edge (which covers edges overlapping B
-    edges); the others meet B's edges only in proper crossings (and, at an
-    end on a B vertex, in that vertex)."""
+    """Edges of A that need a walk through B: an end on a B edge, or a B vertex
+    on the edge (which covers edges overlapping B edges); the others meet B's
+    edges only in proper crossings (and, at an end on a B vertex, in that
+    vertex). An edge with both ends on B vertices (common once vertices are
+    snapped together) takes the grid's way first and is walked only when it
+    crosses nothing there, since it may then lie along a B edge
+    (:func:`_edge_pieces`)."""
     na = len(A.P)
     kind = np.fromiter(({"f": 0, "v": 1}.get(loc[0], 2) for loc in loc_a), np.int8, len(loc_a))
     k0, k1 = kind[a_edges[:, 0]], kind[a_edges[:, 1]]
-    walk = (k0 == 2) | (k1 == 2) | ((k0 == 1) & (k1 == 1))
+    walk = (k0 == 2) | (k1 == 2)
     on = [(min(loc[1], loc[2]), max(loc[1], loc[2])) for loc in loc_b if loc[0] == "e"]
     if on:
         walk[_edge_index(a_edges, np.array(on, np.int64), na)] = True
@@ -760,11 +767,12 @@ def _edge_pieces(A, B, a_edges, walk, loc_a, ea, eb, cids, vid, e_all, eb_all):
     close |= ~((t > 0) & (t < 1))  # rounding put a crossing off its edge (or t is NaN)
     bad_edges = np.unique(e[~ok | close])
     no_cross = edges[count[edges] == 0]
-    # no crossing: one face holds both ends (at most one of them is on a B vertex)
+    # no crossing: one face holds both ends (at most one of them is on a B vertex;
+    # with both on B vertices it may run along a B edge: walked)
     one_face = np.where(start_v[no_cross], stop_of[no_cross], start_of[no_cross])
     bad_edges = np.union1d(bad_edges, no_cross[~holds(
         one_face, np.where(start_v[no_cross], start_of[no_cross], stop_of[no_cross]),
-        start_v[no_cross] | stop_v[no_cross])])
+        start_v[no_cross] | stop_v[no_cross]) | (start_v[no_cross] & stop_v[no_cross])])
     # the face of each edge's first piece
     first_face = start_of.copy()
     first_face[no_cross] = one_face
@@ -1117,6 +1125,9 @@ class Supermesh(NamedTuple):
         The target boundary's rotation, a fraction of a turn.
     n_crossings : int
         Crossing vertices (edges of the two meshes crossing in the domain).
+    n_snapped : int
+        Target vertices snapped onto source vertices in the domain
+        (:mod:`mesh3d.vertex_snapping`; 0 with ``snap=0``).
     """
 
     uv: np.ndarray
@@ -1137,6 +1148,7 @@ class Supermesh(NamedTuple):
     uv_target: np.ndarray
     offset: float
     n_crossings: int
+    n_snapped: int = 0
 
 
 def _match_fractions(fa, fb):
@@ -1330,7 +1342,8 @@ def _checked(role, mesh):
 
 
 @_no_gc
-def supermesh(source, target, anchor=None, weights="mean-value", walk=False) -> Supermesh:
+def supermesh(source, target, anchor=None, weights="mean-value", walk=False,
+              snap=DEFAULT_FRACTION) -> Supermesh:
     """Merge the topologies of two disc meshes (thesis chapter 4).
 
     Parameters
@@ -1344,6 +1357,14 @@ def supermesh(source, target, anchor=None, weights="mean-value", walk=False) -> 
         Of both parametrisations.
     walk : bool
         Walk every edge (see :func:`overlay_triangulations`).
+    snap : float
+        Move interior target vertices onto source vertices closer than
+        ``snap`` times the shortest domain edge at either (unless a target
+        triangle would flip or shrink below a quarter of its area;
+        :func:`mesh3d.vertex_snapping.snap_to_vertices`): fewer crossings and
+        more shared vertices, so fewer faces, with the same exact tiling. On
+        by default (0.5); 0: off, the two parametrisations overlaid as they
+        are.
 
     Returns
     -------
@@ -1393,6 +1414,12 @@ def supermesh(source, target, anchor=None, weights="mean-value", walk=False) -> 
     uv_a = _solve(Va, Fa, loop_a, buv_a, weights)
     uv_b = _solve(Vb, Fb, loop_b, buv_b, weights)
     uv_b = _snap_vertices(uv_a, uv_b, Fb)
+    n_snapped = 0
+    if snap:
+        na, nb = len(da.vertices), len(db.vertices)  # the inputs' own vertices, not split points
+        snapped = snap_to_vertices(uv_a, Fa, uv_b, Fb, snap, movable=np.arange(len(Vb)) < nb,
+                                   targets=np.arange(len(Va)) < na)
+        uv_b, n_snapped = snapped.uv, len(snapped.moved)
     ov = overlay_triangulations(uv_a, Fa, uv_b, Fb, walk=walk)
 
     pa, fa_map, vfa, vba, cba = _on_input(ov.faces, ov.a_ids, ov.a_weights, ci_a, cw_a, Va, Fa,
@@ -1403,4 +1430,4 @@ def supermesh(source, target, anchor=None, weights="mean-value", walk=False) -> 
     sv = np.where((ov.a_vertex >= 0) & (ov.a_vertex < na), ov.a_vertex, -1)
     tv = np.where((ov.b_vertex >= 0) & (ov.b_vertex < nb), ov.b_vertex, -1)
     return Supermesh(ov.uv, ov.faces, fa_map, fb_map, pa, pb, vfa, vfb, vba, vbb, cba, cbb,
-                     sv, tv, uv_a[:na], uv_b[:nb], offset, len(ov.crossing_edges))
+                     sv, tv, uv_a[:na], uv_b[:nb], offset, len(ov.crossing_edges), n_snapped)

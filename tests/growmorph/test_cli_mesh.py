@@ -98,6 +98,9 @@ def test_supermesh_quality_options_reach_the_morph(discs, tmp_path, capsys):
     n_plain = len(trimesh.load(str(plain), process=False).faces)
     n_fewer = len(trimesh.load(str(fewer), process=False).faces)
     assert 0 < n_fewer < n_plain  # feature edges only: a smaller supermesh
+    unsnapped = tmp_path / "unsnapped.obj"
+    assert main(["mesh", str(a), str(b), "--snap", "0", "--frame", "0", str(unsnapped)]) == 0
+    assert n_plain < len(trimesh.load(str(unsnapped), process=False).faces)  # snapping is on
 
 
 def test_the_weights_are_mesh3d_s():
@@ -166,6 +169,7 @@ def test_outputs_are_checked_before_the_work(discs, tmp_path, capsys):
     (["--duration", "0", "--gif", "x.gif"], "> 0"),
     (["--feature-angle", "200", "--frame", "0", "x.obj"], "feature-angle"),
     (["--approximate", "source", "--frame", "0", "x.obj"], "invalid choice"),
+    (["--snap", "2", "--frame", "0", "x.obj"], "snap"),
 ])
 def test_bad_options_are_usage_errors(discs, extra, message, capsys):
     a, b, _, _ = discs
