@@ -97,8 +97,11 @@ def merged_rings(a, b, parametrisation: str = "arc", align: bool = True):
     offset = 0.0
     if parametrisation == "arc" and align:
         offset = _best_offset(a, ua, b, ub)
-    ub = (ub - offset) % 1.0
-    u = np.unique(np.concatenate([ua, _snap(ub, ua)]))
+    # b's parameters near one of a's become it, for the merge and for b's own
+    # evaluation alike: evaluated at the unsnapped ones, b would get points a
+    # rounding step off its vertices instead of the vertices themselves
+    ub = _snap((ub - offset) % 1.0, ua)
+    u = np.unique(np.concatenate([ua, ub]))
     info = {"parametrisation": parametrisation, "offset": offset, "vertices": len(u)}
     return _at(a, ua, u), _at(b, ub, u), info
 

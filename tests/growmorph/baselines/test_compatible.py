@@ -241,3 +241,55 @@ def test_corner_filter_refuses_only_what_geos_refuses(ring):
             chord = LineString([ring[i], ring[j]])
             want = poly.contains(chord) and chord.relate_pattern(poly, "TFF******")
             assert ok[i, j] == want == ok[j, i], (i, j)
+
+
+#: Found by hypothesis (two random orders of the suite): a star and its translated copy,
+#: whose arc-length parameters agree to a rounding step. Merging used to evaluate the copy at
+#: the other's parameters, a step off its own vertices: one case lost 7 of the target's
+#: vertices, the other had no triangulation at all.
+TRANSLATED_STARS = [
+    ([[0.3046875, 0.0], [0.27451395193901834, 0.132198951762381],
+      [0.2169418695587791, 0.4504844339512096], [0.06779934706481455, 0.2970483482428994],
+      [-0.3990240573865024, 0.6350431494212132], [-0.18996954900383287, 0.23821427981447788],
+      [-0.48746395609091187, 0.11126046697815704], [-0.48746395609091187, -0.11126046697815692],
+      [-0.5303300858899107, -0.5303300858899106], [-0.24770929646637546, -0.7079124977312756],
+      [-0.0677993470648146, -0.2970483482428994], [0.39902405738650226, -0.6350431494212132],
+      [0.39091574123401485, -0.31174490092936685], [0.7452841574199319, -0.08397335707748108]],
+     (1.0, 0.0)),
+    ([[1.0, 0.0], [0.9009688679024191, 0.4338837391175581],
+      [0.2169418695587791, 0.4504844339512096], [0.22252093395631445, 0.9749279121818236],
+      [-0.21694186955877903, 0.4504844339512096], [-0.6234898018587335, 0.7818314824680299],
+      [-0.48746395609091187, 0.11126046697815704], [-0.48746395609091187, -0.11126046697815692],
+      [-0.3909157412340148, -0.3117449009293669], [-0.21694186955877914, -0.4504844339512095],
+      [-0.2225209339563146, -0.9749279121818236], [0.21694186955877898, -0.45048443395120963],
+      [0.39091574123401485, -0.31174490092936685], [0.48746395609091175, -0.11126046697815732]],
+     (0.0, 1.0)),
+]
+
+
+@pytest.mark.parametrize("ring, shift", TRANSLATED_STARS)
+def test_a_translated_copy_keeps_its_own_vertices(ring, shift):
+    from growmorph.baselines._merging import merged_rings
+
+    a = as_ring(ring)
+    b = as_ring(a + shift)
+    p, q, _ = merged_rings(a, b)
+    for own, points in ((a, p), (b, q)):
+        got = {tuple(x) for x in points.tolist()}
+        assert all(tuple(x) in got for x in own.tolist())
+    ct = compatible_triangulation(a, b, "merging")
+    check_valid(ct, a, b)
+
+
+def test_translated_copies_of_random_stars_merge_onto_their_own_vertices():
+    from growmorph.baselines._merging import merged_rings
+
+    rng = np.random.default_rng(5)
+    for _ in range(40):
+        n = int(rng.integers(5, 15))
+        ang = (np.arange(n) + rng.uniform(0, 0.8, n)) * 2 * np.pi / n
+        a = as_ring(np.column_stack([np.cos(ang), np.sin(ang)]) * rng.uniform(0.3, 1.5, n)[:, None])
+        b = as_ring(a + rng.choice([-1.0, 0.5, 1.0], 2))
+        p, q, _ = merged_rings(a, b)
+        assert len(p) == len(a) == len(b)  # the same shape: the same parameters
+        assert {tuple(x) for x in b.tolist()} <= {tuple(x) for x in q.tolist()}
