@@ -623,9 +623,7 @@ def _edges_to_walk(A, B, a_edges, loc_a, loc_b):
     on the edge (which covers edges overlapping B edges); the others meet B's
     edges only in proper crossings (and, at an end on a B vertex, in that
     vertex). An edge with both ends on B vertices (common once vertices are
-    snapped together) takes the grid's way first and is walked only when it
-    crosses nothing there, since it may then lie along a B edge
-    (:func:`_edge_pieces`)."""
+    snapped together) takes the grid's way too (:func:`_edge_pieces`)."""
     na = len(A.P)
     kind = np.fromiter(({"f": 0, "v": 1}.get(loc[0], 2) for loc in loc_a), np.int8, len(loc_a))
     k0, k1 = kind[a_edges[:, 0]], kind[a_edges[:, 1]]
@@ -767,12 +765,14 @@ def _edge_pieces(A, B, a_edges, walk, loc_a, ea, eb, cids, vid, e_all, eb_all):
     close |= ~((t > 0) & (t < 1))  # rounding put a crossing off its edge (or t is NaN)
     bad_edges = np.unique(e[~ok | close])
     no_cross = edges[count[edges] == 0]
-    # no crossing: one face holds both ends (at most one of them is on a B vertex;
-    # with both on B vertices it may run along a B edge: walked)
+    # no crossing: one face holds both ends. With both ends on B vertices the
+    # edge is a B edge (two vertices of one triangle; a B vertex inside the
+    # edge sent it to the walk already), held by either face beside it; the
+    # face picked at an end may be another one of its fan: then it is walked.
     one_face = np.where(start_v[no_cross], stop_of[no_cross], start_of[no_cross])
     bad_edges = np.union1d(bad_edges, no_cross[~holds(
         one_face, np.where(start_v[no_cross], start_of[no_cross], stop_of[no_cross]),
-        start_v[no_cross] | stop_v[no_cross]) | (start_v[no_cross] & stop_v[no_cross])])
+        start_v[no_cross] | stop_v[no_cross])])
     # the face of each edge's first piece
     first_face = start_of.copy()
     first_face[no_cross] = one_face
