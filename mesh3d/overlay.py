@@ -56,7 +56,7 @@ from growmorph.errors import check_choice
 
 from .errors import InvalidMeshError, OverlayError
 from .mesh import check_disc, unique_edges
-from .parametrization import WEIGHTS, _solve, align_boundaries, boundary_fractions
+from .parametrization import WEIGHTS, _solve, align_boundaries, boundary_fractions, signed_areas
 from .predicates import CCW_ERRBOUND_A as _BOUND
 from .predicates import orient, orient2d, orient2d_xy
 from .vertex_snapping import DEFAULT_FRACTION, snap_to_vertices
@@ -1074,18 +1074,11 @@ def overlay_triangulations(uv_a, faces_a, uv_b, faces_b, walk=False) -> PlanarOv
     return out
 
 
-def _areas(uv, faces):
-    p = uv[faces]
-    a = p[:, 1] - p[:, 0]
-    b = p[:, 2] - p[:, 0]
-    return 0.5 * (a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0])
-
-
 def _check_tiling(ov, A, B):
     """Each A face (B face) is tiled by its supermesh faces: areas add up."""
-    area = _areas(ov.uv, ov.faces)
+    area = signed_areas(ov.uv, ov.faces)
     for name, T, fmap in (("source", A, ov.face_a), ("target", B, ov.face_b)):
-        ref = _areas(T.uv, T.faces)
+        ref = signed_areas(T.uv, T.faces)
         got = np.bincount(fmap, weights=area, minlength=len(ref))
         bad = np.nonzero(np.abs(got - ref) > 1e-6 * np.abs(ref) + 1e-13)[0]
         if len(bad):

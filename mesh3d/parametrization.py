@@ -87,6 +87,17 @@ def _weights(V, F, weights):
                       shape=(n, n)).tocsr()
 
 
+def signed_areas(uv, faces) -> np.ndarray:
+    """(F,) float64: each face's signed area in the plane (positive: counter-clockwise).
+
+    Floating point; :func:`flipped_faces` is the exact test of the sign.
+    """
+    p = uv[faces]
+    a = p[:, 1] - p[:, 0]
+    b = p[:, 2] - p[:, 0]
+    return 0.5 * (a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0])
+
+
 def flipped_faces(uv, faces) -> np.ndarray:
     """Faces that are not strictly counter-clockwise in the plane (exact test).
 

@@ -46,7 +46,8 @@ import numpy as np
 
 from growmorph.errors import InvalidOptionError
 
-from .mesh import unique_edges
+from .mesh import _boundary_halfedges, unique_edges
+from .parametrization import signed_areas
 from .predicates import orient2d
 
 __all__ = ["DEFAULT_FRACTION", "MIN_AREA_RATIO", "Snapping", "snap_to_vertices"]
@@ -83,10 +84,8 @@ class Snapping(NamedTuple):
 
 def _boundary_vertices(faces, n):
     """(n,) bool: vertices on an edge that only one face has."""
-    edges, eoh = unique_edges(faces)
-    once = np.bincount(eoh.ravel(), minlength=len(edges)) == 1
     out = np.zeros(n, bool)
-    out[edges[once].ravel()] = True
+    out[_boundary_halfedges(faces).ravel()] = True
     return out
 
 
@@ -98,12 +97,6 @@ def _shortest_edge(uv, faces):
     np.minimum.at(out, edges[:, 0], length)
     np.minimum.at(out, edges[:, 1], length)
     return out
-
-
-def _areas(uv, faces):
-    p = uv[faces]
-    a, b = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
-    return 0.5 * (a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0])
 
 
 def _candidates(uv_fixed, faces_fixed, uv_moving, faces_moving, fraction, movable, targets):
@@ -141,6 +134,8 @@ def _candidates(uv_fixed, faces_fixed, uv_moving, faces_moving, fraction, movabl
 
 
 def _check_option(name, value, lo, hi, lo_open):
+    # growmorph.options.number is the front ends' check; the core reaches this module
+    # through the compatible triangulation, and the core never imports the front ends
     try:
         x = float(value)
     except (TypeError, ValueError):
@@ -216,10 +211,10 @@ def snap_to_vertices(uv_fixed, faces_fixed, uv_moving, faces_moving, fraction=DE
     onto[j] = i
     out[j] = uv_f[i]
     touched = np.nonzero((rank[fm] >= 0).any(axis=1))[0]
-    floor = ratio * _areas(uv_m, fm[touched])
+    floor = ratio * signed_areas(uv_m, fm[touched])
     while len(touched):
         corners = fm[touched]
-        bad = _areas(out, corners) < floor
+        bad = signed_areas(out, corners) < floor
         if not bad.any():
             # the float test passed: confirm every touched triangle exactly
             bad = orient2d(out[corners[:, 0]], out[corners[:, 1]], out[corners[:, 2]]) <= 0
