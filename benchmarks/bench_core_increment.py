@@ -27,6 +27,9 @@ from growmorph import crossing_frames
 
 HERE = Path(__file__).resolve().parent
 DEFAULT_PAIRS = HERE.parent.parent / "shared" / "corpus" / "dev_pairs.json"
+#: The method of table 1, the thesis's first (the default, auto, is timed by
+#: bench_crossing_free.py).
+TIMED = "perimeter"
 def time_pair(p, runs, **opts):
     ts = []
     for _ in range(runs):
@@ -62,12 +65,12 @@ def main(argv=None):
           f"each of {args.rounds} rounds\n")
 
     for p in pairs[:5]:  # warm up imports and caches
-        growmorph.morph(p["source"], p["target"]).frames(21)
+        growmorph.morph(p["source"], p["target"], method=TIMED).frames(21)
     # Alternate ours and flubber in rounds, so that drifts of the machine's
     # speed hit both alike; each figure is the median over the rounds.
     rounds_ours, rounds_fl = [], []
     for _ in range(args.rounds):
-        rounds_ours.append([time_pair(p, args.runs) for p in pairs])
+        rounds_ours.append([time_pair(p, args.runs, method=TIMED) for p in pairs])
         res = flubber_results(args.pairs, args.runs)
         if res:
             rounds_fl.append(res)
@@ -78,7 +81,7 @@ def main(argv=None):
                "array": float(np.median([r[i]["array"] for r in rounds_fl])),
                "frames": rounds_fl[0][i]["frames"]} for i in range(len(pairs))]
 
-    print("1. time per pair: morph() + frames(21), method='perimeter' (median ms)")
+    print(f"1. time per pair: morph() + frames(21), method={TIMED!r} (median ms)")
     print(f"{'vertices':>12} {'pairs':>6} {'growmorph':>10} {'flubber str':>12} "
           f"{'flubber arr':>12} {'ratio str':>10} {'ratio arr':>10}")
     bins = [(0, 50), (50, 100), (100, 200), (200, 10**9), (0, 10**9)]
@@ -96,20 +99,22 @@ def main(argv=None):
                     f" {np.median(ours[sel]) / np.median(fa):>10.2f}")
         print(row)
 
-    print("\n2. frame throughput: frames(T) of a morph with M vertices (median ms)")
+    print("\n2. frame throughput: frames(T) of the default morph of two blobs, M vertices "
+          "(median and fastest of the runs, ms)")
     rng = np.random.default_rng(0)
     ang = np.sort(rng.uniform(0, 2 * np.pi, 600))
     blob = np.column_stack([np.cos(ang), np.sin(ang)]) * (1 + 0.3 * np.sin(5 * ang))[:, None]
     m = growmorph.morph(blob, blob * [1.4, 0.6] + [0.3, 0.0])
-    print(f"{'M':>6} {'T':>6} {'ms':>8} {'frames/s':>10}")
+    print(f"{'M':>6} {'T':>6} {'ms':>8} {'fastest':>8} {'frames/s':>10}")
     for t in (21, 1000):
         ts = []
-        for _ in range(args.runs):
+        for _ in range(max(args.runs, 11)):
             t0 = time.perf_counter()
             m.frames(t)
             ts.append(time.perf_counter() - t0)
         ms = 1e3 * np.median(ts)
-        print(f"{m.n_vertices:>6} {t:>6} {ms:>8.2f} {t / ms * 1e3:>10.0f}")
+        print(f"{m.n_vertices:>6} {t:>6} {ms:>8.2f} {1e3 * min(ts):>8.2f} "
+              f"{t / ms * 1e3:>10.0f}")
 
     print("\n3. pairs with a proper crossing in any inner frame (21 frames)")
     print(f"{'method':>14} {'schedule':>13} {'pairs':>6} {'share':>7} {'errors':>7}")
