@@ -34,6 +34,14 @@ def test_an_unknown_option_is_named_with_what_the_method_takes(method, option, t
     assert str(err.value) == f"method {method!r}: unknown option {option!r}; {takes}"
 
 
+def test_options_a_method_passes_on_are_not_checked_by_name():
+    # arap takes **options for its triangulation; a name it passes on is no error here
+    m = growmorph.morph(square(), square(1, 1), method="arap", triangulation="delaunay")
+    assert m.triangulation.faces.shape[1] == 3
+    with pytest.raises(InvalidOptionError, match="triangulation"):
+        growmorph.morph(square(), square(1, 1), method="arap", triangulation="nope")
+
+
 def test_a_type_error_inside_a_method_is_not_an_option_error(monkeypatch):
     import growmorph.api as api
 
