@@ -137,17 +137,25 @@ def as_ring(shape, name: str = "shape") -> np.ndarray:
     area = signed_area(pts)
     span = pts.max(axis=0) - pts.min(axis=0)
     size2 = float(span @ span)
-    centred = pts - pts.mean(axis=0)
-    # all vertices within tol.length of one line (a bow tie is not: it crosses)
-    flat = np.linalg.svd(centred, compute_uv=False)[-1] <= tol.length * np.sqrt(size2 * len(pts))
-    if flat:  # every vertex on one line
-        raise InvalidShapeError(f"{name}: the polygon has zero area (all vertices on a line)")
-    poly = Polygon(pts)
-    # simplicity before area: a bow tie has zero signed area but is a crossing
-    if not poly.is_valid:
+    # all vertices within tol.length of one line (a bow tie is not: it crosses).
+    # Flat means the smallest singular value of the centred vertices is at most
+    # ``thin``, so every vertex lies within ``thin`` of one line and the ring in a
+    # strip 2 thin wide and at most sqrt(size2) long; winding at most n times,
+    # it then bounds |area| <= 2 n thin sqrt(size2). A larger area proves the
+    # ring is not flat without the SVD (a tenth of this function's time).
+    thin = tol.length * np.sqrt(size2 * len(pts))
+    if abs(area) <= 2.0 * len(pts) * thin * np.sqrt(size2):
+        centred = pts - pts.mean(axis=0)
+        if np.linalg.svd(centred, compute_uv=False)[-1] <= thin:  # every vertex on one line
+            raise InvalidShapeError(f"{name}: the polygon has zero area (all vertices on a line)")
+    # simplicity before area: a bow tie has zero signed area but is a crossing.
+    # With three distinct vertices and no holes, GEOS's polygon validity is
+    # the ring's simplicity (no two edges meet but neighbours at their shared
+    # vertex), which skips building the polygon and its topology graph.
+    if not shapely.is_simple(shapely.linearrings(pts)):
         raise InvalidShapeError(
-            f"{name}: the outline is not simple ({shapely.is_valid_reason(poly)}); "
-            "remove the self-intersection or loop"
+            f"{name}: the outline is not simple "
+            f"({shapely.is_valid_reason(Polygon(pts))}); remove the self-intersection or loop"
         )
     if abs(area) <= tol.area * size2:
         raise InvalidShapeError(f"{name}: the polygon has zero area")

@@ -62,6 +62,8 @@ DEFAULT_SPACING = 1 / 24
 _DENSE_NODES = 64
 #: Bisection steps for the C1 point where the feet pass over a C0 vertex.
 _BISECTIONS = 18
+#: Up to this many (point, edge) candidates, direct feet are tested in one call.
+_DIRECT_BLOCK = 4096
 _TWO_PI = 2.0 * np.pi
 
 
@@ -238,38 +240,55 @@ class _Source:
         foot = np.where(at_a[..., None], self.a[None], foot)
         foot = np.where(at_b[..., None], self.b[None], foot)
         dist = np.hypot(*(foot - x[:, None]).transpose(2, 0, 1))
-        # the wedge at the foot: the edge's inner half-plane, or the vertex's wedge
-        wo = np.broadcast_to((e if self.agrees else -e)[None], (n, k, 2)).copy()
-        wi = -wo
-        vo, vi = self.vertex_wedges
-        wo = np.where(at_a[..., None], vo[None, :-1], wo)
-        wi = np.where(at_a[..., None], vi[None, :-1], wi)
-        wo = np.where(at_b[..., None], vo[None, 1:], wo)
-        wi = np.where(at_b[..., None], vi[None, 1:], wi)
-        order = np.argsort(dist, axis=1)
-        best = np.full(n, np.inf)
-        best_foot = np.zeros((n, 2))
-        best_sigma = np.zeros(n)
+        found = (np.full(n, np.inf), np.zeros((n, 2)), np.zeros(n))  # dist, foot, sigma
+        table = (x, wx, foot, s, at_a, at_b, dist)
+        # nearest candidates first, lowest edge first among equals. Most points
+        # see their nearest foot: one visibility test for all of them; the rest
+        # test their other candidates in one go when the table is small (a
+        # visibility call costs far more than its few segments), else in turn.
         pending = np.arange(n)
-        seg_len = self.sigma[1:] - self.sigma[:-1]
-        for col in range(k):  # nearest candidates first; most points stop at the first
-            if not len(pending):
-                break
-            j = order[pending, col]
-            f = foot[pending, j]
-            vis = self.region.visible(
-                x[pending], f,
-                None if wx is None else (wx[0][pending], wx[1][pending]),
-                (wo[pending, j], wi[pending, j]))
-            hit = pending[vis]
-            jh = j[vis]
-            best[hit] = dist[hit, jh]
-            best_foot[hit] = foot[hit, jh]
-            best_sigma[hit] = self.sigma[jh] + s[hit, jh] * seg_len[jh]
-            best_sigma[hit] = np.where(at_b[hit, jh], self.sigma[jh + 1], best_sigma[hit])
-            best_sigma[hit] = np.where(at_a[hit, jh], self.sigma[jh], best_sigma[hit])
-            pending = pending[~vis]
-        return best, best_foot, best_sigma
+        seen = self._take(pending, np.argmin(dist, axis=1)[:, None], table, found)
+        pending = pending[~seen]
+        if len(pending) and k > 1:
+            order = np.argsort(dist[pending], axis=1, kind="stable")[:, 1:]
+            if len(pending) * (k - 1) <= _DIRECT_BLOCK:
+                self._take(pending, order, table, found)
+            else:
+                for col in range(k - 1):
+                    if not len(pending):
+                        break
+                    seen = self._take(pending, order[:, col:col + 1], table, found)
+                    pending, order = pending[~seen], order[~seen]
+        return found
+
+    def _take(self, rows, cols, table, found):
+        """Give each of ``rows`` its first visible foot among its candidate ``cols``
+        (``(len(rows), c)`` edge indices, in order), in ``found``; return which did."""
+        x, wx, foot, s, at_a, at_b, dist = table
+        best, best_foot, best_sigma = found
+        n, c = cols.shape
+        r = np.repeat(rows, c)
+        j = cols.ravel()
+        f = foot[r, j]
+        ja, jb = at_a[r, j][:, None], at_b[r, j][:, None]
+        out_e = self.b[j] - self.a[j]
+        if not self.agrees:
+            out_e = -out_e
+        vo, vi = self.vertex_wedges
+        # the wedge at the foot: the edge's inner half-plane, or the vertex's wedge
+        wo = np.where(jb, vo[j + 1], np.where(ja, vo[j], out_e))
+        wi = np.where(jb, vi[j + 1], np.where(ja, vi[j], -out_e))
+        vis = self.region.visible(x[r], f, None if wx is None else (wx[0][r], wx[1][r]),
+                                  (wo, wi)).reshape(n, c)
+        seen = vis.any(axis=1)
+        pick = np.flatnonzero(seen) * c + np.argmax(vis, axis=1)[seen]  # first visible
+        hit, jh = r[pick], j[pick]
+        best[hit] = dist[hit, jh]
+        best_foot[hit] = f[pick]
+        seg_len = self.sigma[jh + 1] - self.sigma[jh]
+        best_sigma[hit] = np.where(at_a[hit, jh], self.sigma[jh], np.where(
+            at_b[hit, jh], self.sigma[jh + 1], self.sigma[jh] + s[hit, jh] * seg_len))
+        return seen
 
 
 class _Field:
