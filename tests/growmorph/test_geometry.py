@@ -1,5 +1,7 @@
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from shapely.geometry import Polygon
 
 from growmorph import InvalidShapeError, UnsupportedShapeError, as_ring, proper_crossings, resample
@@ -356,3 +358,34 @@ def test_signed_area_far_from_the_origin_keeps_a_thin_shape():
     thin = np.array([[0, 0], [1, 0], [1, 1e-8], [0, 1e-8]]) + 1e5
     assert signed_area(thin) == pytest.approx(1e-8, rel=1e-3)  # 1e5 + 1e-8 rounds a little
     assert len(as_ring(thin)) == 4  # not "zero area"
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.tuples(st.integers(0, 3), st.integers(0, 3)), min_size=3, max_size=8))
+def test_as_ring_accepts_exactly_the_rings_geos_calls_valid_polygons(coords):
+    # as_ring tests GEOS's ring simplicity, not polygon validity; on small
+    # grids (touching, spikes, collinear runs, repeats) both agree, and so
+    # does the flatness test that the area lets it skip
+    pts = np.array(coords, float)
+    keep = np.any(pts != np.roll(pts, 1, axis=0), axis=1)
+    distinct = pts[keep] if keep.any() else pts[:1]
+    try:
+        ring = as_ring(pts)
+    except InvalidShapeError as err:
+        ok, why = False, str(err)
+    else:
+        ok, why = True, ""
+    if len(distinct) < 3:
+        assert not ok and "at least 3 distinct" in why
+        return
+    centred = distinct - distinct.mean(axis=0)
+    flat = np.linalg.svd(centred, compute_uv=False)[-1] <= 1e-9
+    poly = Polygon(distinct)
+    if flat:
+        assert not ok and "on a line" in why
+    elif not poly.is_valid:
+        assert not ok and "not simple" in why
+    elif poly.area == 0:
+        assert not ok and "zero area" in why
+    else:
+        assert ok and signed_area(ring) == pytest.approx(poly.area)
