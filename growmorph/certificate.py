@@ -434,7 +434,9 @@ def invalid_frames(frames) -> np.ndarray:
     finite = np.isfinite(f).all(axis=(1, 2))
     out = ~finite
     g = f if finite.all() else f[finite]
-    out[finite] = ~shapely.is_simple(shapely.linearrings(g)) | (g == g[:, :1]).all(axis=(1, 2))
+    # closed by us: shapely closes open rings one at a time, three times slower
+    rings = shapely.linearrings(np.concatenate([g, g[:, :1]], axis=1))
+    out[finite] = ~shapely.is_simple(rings) | (g == g[:, :1]).all(axis=(1, 2))
     return out
 
 
