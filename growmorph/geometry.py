@@ -11,7 +11,7 @@ import shapely
 from shapely.geometry import MultiPolygon, Polygon
 
 from .errors import InvalidOptionError, InvalidShapeError, UnsupportedShapeError
-from .tolerance import scale_of, tol
+from .tolerance import bounding_box, scale_of, tol
 
 __all__ = [
     "as_ring",
@@ -135,7 +135,8 @@ def as_ring(shape, name: str = "shape") -> np.ndarray:
             f"{name}: a polygon needs at least 3 distinct vertices, {len(pts)} provided"
         )
     area = signed_area(pts)
-    span = pts.max(axis=0) - pts.min(axis=0)
+    lo, hi = bounding_box(pts)
+    span = hi - lo
     size2 = float(span @ span)
     # all vertices within tol.length of one line (a bow tie is not: it crosses).
     # Flat means the smallest singular value of the centred vertices is at most

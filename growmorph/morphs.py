@@ -257,14 +257,13 @@ def open_ring(ring):
     or a segment, and counts as absent from the frame. The size is the
     ring's own, so a small ring of real shape is open.
     """
-    from .tolerance import tol
+    from .tolerance import scale_of, tol
 
     r = np.asarray(ring, dtype=np.float64)
     r = r[np.any(r != np.roll(r, 1, axis=0), axis=1)]
     if len(r) < 3:
         return None
-    span = r.max(axis=0) - r.min(axis=0)
-    size = float(np.hypot(span[0], span[1]))
+    size = scale_of(r)
     flat = np.linalg.svd(r - r.mean(axis=0), compute_uv=False)[-1]
     return None if flat <= tol.length * size * np.sqrt(len(r)) else r
 

@@ -37,7 +37,7 @@ from shapely.geometry import LinearRing, Point, Polygon
 from ..arrangement import Arrangement, arrange
 from ..errors import InvalidOptionError, NoOverlapError, UnsupportedShapeError
 from ..geometry import as_ring
-from ..tolerance import TINY, tol
+from ..tolerance import TINY, scale_of, tol
 
 __all__ = ["GROW", "VANISH", "Decomposition", "Part", "decompose"]
 
@@ -198,8 +198,7 @@ def decompose_rings(a, b, core=None) -> Decomposition:
 
 def _overlap_faces(arr: Arrangement):
     """Faces in both shapes with an area, largest first; NoOverlapError if none."""
-    span = arr.points.max(axis=0) - arr.points.min(axis=0)  # the noded vertices: both rings
-    scale = max(float(np.hypot(span[0], span[1])), TINY)
+    scale = scale_of(arr.points)  # the noded vertices: both rings
     both = np.flatnonzero(arr.in_a & arr.in_b & (arr.area > tol.area * scale**2))
     if len(both) == 0:
         raise NoOverlapError(

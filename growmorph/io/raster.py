@@ -201,11 +201,10 @@ def filmstrip_png(morph, path, n: int = 7, size: float = 1.6, fill: str = "#3a7b
     from matplotlib.patches import Polygon as Patch
 
     from ..geometry import crossing_pairs
-    from ..tolerance import scale_of
+    from ..tolerance import bounding_box, scale_of
 
     frames = morph.frames(n)
-    lo = frames.reshape(-1, 2).min(axis=0)
-    hi = frames.reshape(-1, 2).max(axis=0)
+    lo, hi = bounding_box(frames)
     pad = 0.05 * (hi - lo).max()
     fig, axes = plt.subplots(1, n, figsize=(size * n, size + (0.3 if title else 0)), dpi=100)
     axes = np.atleast_1d(axes)

@@ -9,6 +9,7 @@ import numpy as np
 
 from .. import morphs as _morphs
 from .. import options as _opt
+from ..tolerance import bounding_box
 from .atomic import write_text
 
 __all__ = ["Fit", "animated_svg", "decomposition_svg", "filmstrip_svg", "fit_morph",
@@ -24,8 +25,7 @@ class Fit:
     """Maps y-up shape coordinates into a y-down viewBox of ``size`` pixels with a margin."""
 
     def __init__(self, points, size: float = 400, margin: float = 0.05):
-        pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-        lo, hi = pts.min(axis=0), pts.max(axis=0)
+        lo, hi = bounding_box(points)
         span = float((hi - lo).max()) or 1.0
         self.size = float(size)
         self.scale = size * (1 - 2 * margin) / span
@@ -109,7 +109,7 @@ def static_svg(rings, size: float = 400, fill="#3a7bd5", stroke="#1d3d6b",
         view = f"0 0 {size:g} {size:g}"
     else:
         precision = 6 if precision is None else precision
-        lo, hi = pts.min(axis=0), pts.max(axis=0)
+        lo, hi = bounding_box(pts)
         pad = 0.05 * float((hi - lo).max() or 1.0)
         w, h = hi - lo + 2 * pad
 

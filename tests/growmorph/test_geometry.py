@@ -389,3 +389,19 @@ def test_as_ring_accepts_exactly_the_rings_geos_calls_valid_polygons(coords):
         assert not ok and "zero area" in why
     else:
         assert ok and signed_area(ring) == pytest.approx(poly.area)
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.integers(1, 40), st.integers(1, 3), st.floats(-1e6, 1e6), st.floats(1e-6, 1e6))
+def test_bounding_box_and_scale_are_the_corners_and_diagonal_of_any_point_stack(n, t, shift, size):
+    from growmorph.tolerance import TINY, bounding_box, scale_of
+
+    rng = np.random.default_rng(n * 7 + t)
+    pts = shift + size * rng.standard_normal((t, n, 2))
+    lo, hi = bounding_box(pts)
+    flat = pts.reshape(-1, 2)
+    np.testing.assert_array_equal(lo, [flat[:, 0].min(), flat[:, 1].min()])
+    np.testing.assert_array_equal(hi, [flat[:, 0].max(), flat[:, 1].max()])
+    assert scale_of(pts) == max(float(np.hypot(*(hi - lo))), TINY)
+    assert scale_of(pts[0], pts[-1]) == scale_of(np.concatenate([pts[0], pts[-1]]))
+    assert scale_of(np.zeros((3, 2))) == TINY
