@@ -363,8 +363,12 @@ def bent_part():
     return c1, c0
 
 
+@pytest.mark.parametrize("block", [geo._DIRECT_BLOCK, 0], ids=["one-call", "in-turn"])
 @pytest.mark.parametrize("shape", [bent_part, snake, spiral_part, l_shape])
-def test_direct_distance_foot_and_sigma_agree_with_the_oracle(shape):
+def test_direct_distance_foot_and_sigma_agree_with_the_oracle(shape, block, monkeypatch):
+    # the candidates after the nearest foot go to one visibility call, or
+    # (larger tables) one column at a time: both give the oracle's answer
+    monkeypatch.setattr(geo, "_DIRECT_BLOCK", block)
     c1, c0 = shape()
     region, source, _, ring = open_part(c1, c0)
     poly = Polygon(ring)
