@@ -58,7 +58,6 @@ class VertexPaths:
         self.counts = counts
         self._slopes = None  # PCHIP slopes, computed on first cubic evaluation
         self._seg = None  # linear slot table (_slot_table), built on first large evaluation
-        self._inner = None  # inner knot times for small evaluations
 
     @classmethod
     def from_lists(cls, times, points):
@@ -110,23 +109,12 @@ class VertexPaths:
         """
         m, k = self.times.shape
         nt = len(ts)
-        if m * k * nt <= 65536:  # small: one broadcast comparison is cheapest
-            inner = self._inner_times()  # (M, K-2), +inf past each path's inner knots
-            return (inner[None, :, :] <= ts[:, None, None]).sum(axis=2)
         q = np.arange(k)[None, :]
         inner = (q >= 1) & (q < (self.counts - 1)[:, None])
         rows = np.broadcast_to(np.arange(m)[:, None], (m, k))[inner]
         first = np.searchsorted(ts, self.times[inner], side="left")
         hist = np.bincount(first * m + rows, minlength=(nt + 1) * m).reshape(nt + 1, m)
         return np.cumsum(hist[:nt], axis=0, dtype=np.intp)
-
-    def _inner_times(self) -> np.ndarray:
-        """(M, K - 2) times of the inner knots, +inf where a path has fewer."""
-        if self._inner is None:
-            k = self.times.shape[1]
-            q = np.arange(1, k - 1)[None, :]
-            self._inner = np.where(q < (self.counts - 1)[:, None], self.times[:, 1:-1], np.inf)
-        return self._inner
 
     def evaluate(self, ts, interpolation: str = "linear") -> np.ndarray:
         """Positions at times ``ts``: ``(T, M, D)`` float64.
@@ -223,14 +211,25 @@ class VertexPaths:
         ``np.cumsum`` along the first axis is several times slower).
         """
         m, k = self.times.shape
+        return self._passed(ts, np.arange(m) * (k + 1))
+
+    def _passed(self, ts, base=0) -> np.ndarray:
+        """``(T, M)`` number of each path's knots at or before each sorted time, plus ``base``.
+
+        Each knot adds one from the first frame at or after it on: a
+        histogram, then a running sum down the frames. For a few frames that
+        is three times faster than comparing every knot with every time; for
+        many, the sum goes row by row (``np.cumsum`` along the first axis is
+        several times slower there).
+        """
+        m, k = self.times.shape
         nt = len(ts)
-        base = np.arange(m) * (k + 1)
-        if m * k * nt <= 65536:  # small: one broadcast comparison is cheapest
-            return (self.times[None, :, :] <= ts[:, None, None]).sum(axis=2) + base
         first = np.searchsorted(ts, self.times, side="left")  # (M, K) frame each knot counts from
         hist = np.bincount((first * m + np.arange(m)[:, None]).ravel(),
                            minlength=(nt + 1) * m)[: nt * m].reshape(nt, m)
         hist[0] += base
+        if nt <= 64:
+            return np.cumsum(hist, axis=0, out=hist)
         for i in range(1, nt):
             np.add(hist[i], hist[i - 1], out=hist[i])
         return hist
@@ -281,20 +280,31 @@ class VertexPaths:
         """:meth:`_linear` without building the table, for a few frames (the same numbers).
 
         One frame of a fresh morph (the editor's preview) would otherwise pay
-        for a table of every knot.
+        for a table of every knot. 2D points are gathered as complex numbers,
+        as in the table.
         """
         m, k = self.times.shape
-        passed = (self.times[None, :, :] <= ts[:, None, None]).sum(axis=2)  # knots at or before t
-        i = np.maximum(passed - 1, 0)
-        i1 = np.minimum(i + 1, k - 1)
-        rows = np.arange(m)
-        t0 = self.times[rows, i]
-        h = self.times[rows, i1] - t0
-        p0 = self.points[rows, i]
-        step = self.points[rows, i1] - p0
-        v = np.zeros_like(step)
-        np.divide(step, h[..., None], out=v, where=(h > 0)[..., None] & (passed > 0)[..., None]
-                  & (passed < k)[..., None])
+        d = self.dim
+        passed = self._passed(ts)  # knots at or before t
+        base = np.arange(m) * k
+        i = np.maximum(passed - 1, 0) + base
+        i1 = np.minimum(passed, k - 1) + base
+        times = self.times.ravel()
+        t0 = np.take(times, i)
+        h = np.take(times, i1) - t0
+        moving = (h > 0) & (passed > 0) & (passed < k)
+        if d == 2:
+            points = np.ascontiguousarray(self.points).view(np.complex128).ravel()
+            p0 = np.take(points, i)
+            step = (np.take(points, i1) - p0).view(np.float64).reshape(len(ts), m, 2)
+            # per coordinate, as the table does (a complex division by a real
+            # multiplies by its reciprocal: other bits); at rest, 0 = step / inf
+            v = (step / np.where(moving, h, np.inf)[..., None]).view(np.complex128)[..., 0]
+            return (p0 + (ts[:, None] - t0) * v).view(np.float64).reshape(len(ts), m, 2)
+        points = self.points.reshape(m * k, d)
+        p0 = np.take(points, i, axis=0)
+        v = np.zeros_like(p0)
+        np.divide(np.take(points, i1, axis=0) - p0, h[..., None], out=v, where=moving[..., None])
         return p0 + (ts[:, None] - t0)[..., None] * v
 
     def _pchip_slopes(self) -> np.ndarray:
