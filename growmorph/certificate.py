@@ -49,12 +49,18 @@ numpy pass per operation where ``(n, 2)`` arrays take several), the knot
 search is laid out once per morph, and a contact seen by two pieces is
 tested once.
 
-Two ways to go further were measured and left: sampling GEOS only near
+Three ways to go further were measured and left: sampling GEOS only near
 contacts found by the exact search covers most frames of growth morphs
 anyway (stacked vertices that agree only to rounding, which GEOS does see,
-touch their neighbours' edges over whole pieces); and more time slabs do
-not cut the box pairs, since a front of N vertices sweeping a part of
-width L with spacing h gives about N L / h pairs for any number of slabs.
+touch their neighbours' edges over whole pieces); more time slabs do not
+cut the box pairs, since a front of N vertices sweeping a part of width L
+with spacing h gives about N L / h pairs for any number of slabs; and
+dropping the vertex pieces inside a stack (both neighbours equal to the
+vertex over the piece, so both its edges have zero length and the stack's
+end vertices take its contacts: sound) needs the pieces cut at the
+neighbours' knots too, which adds more pieces than it drops on most
+morphs (box pairs -40 % on a glyph pair with long stacks, +3-10 % on the
+rest; slower at the median).
 """
 
 from typing import NamedTuple
