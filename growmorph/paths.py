@@ -292,7 +292,7 @@ class VertexPaths:
         times = self.times.ravel()
         t0 = np.take(times, i)
         h = np.take(times, i1) - t0
-        moving = (h > 0) & (passed > 0) & (passed < k)
+        moving = h > 0  # before the first knot and after the last, i == i1: h = 0
         if d == 2:
             points = np.ascontiguousarray(self.points).view(np.complex128).ravel()
             p0 = np.take(points, i)

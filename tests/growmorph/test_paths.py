@@ -138,3 +138,31 @@ def test_a_vertex_is_exactly_at_its_knot_and_exactly_still_at_rest(frames):
     sampled = out[len(vp):]
     late = sampled[ts[len(vp):] >= vp.times.max()]
     np.testing.assert_array_equal(late, np.broadcast_to(vp.end(), late.shape))
+
+
+def test_cubic_on_many_paths_matches_scipy_pchip_path_by_path():
+    # several rows (offsets into the flat knots) and ragged counts
+    rng = np.random.default_rng(3)
+    times, points = [], []
+    for _ in range(7):
+        k = int(rng.integers(3, 9))
+        times.append(np.sort(np.concatenate([[0, 1], rng.uniform(0, 1, k - 2)])))
+        points.append(rng.normal(size=(k, 2)))
+    vp = VertexPaths.from_lists(times, points)
+    ts = np.linspace(0, 1, 57)
+    out = vp.evaluate(ts, "cubic")
+    for i, (t, p) in enumerate(zip(times, points)):
+        np.testing.assert_allclose(out[:, i], PchipInterpolator(t, p, axis=0)(ts), atol=1e-12)
+
+
+@pytest.mark.parametrize("frames", [5, 64, 65, 3000])
+def test_frames_up_to_the_last_knots_time_agree_with_interpolation(frames):
+    # the last frame is the time of every path's last knot: knots that first
+    # count at the last frame must count there and nowhere else, in the few-
+    # frame sum and in the row-by-row one
+    vp, _ = random_paths(11)
+    ts = np.linspace(0.0, float(vp.times.max()), frames)
+    want = reference(vp, ts)
+    np.testing.assert_allclose(vp.evaluate(ts), want, atol=1e-12)
+    vp._slot_table()
+    np.testing.assert_allclose(vp.evaluate(ts), want, atol=1e-12)
