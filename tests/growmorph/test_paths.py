@@ -1,3 +1,5 @@
+import re
+
 import numpy as np
 import pytest
 from scipy.interpolate import PchipInterpolator
@@ -166,3 +168,34 @@ def test_frames_up_to_the_last_knots_time_agree_with_interpolation(frames):
     np.testing.assert_allclose(vp.evaluate(ts), want, atol=1e-12)
     vp._slot_table()
     np.testing.assert_allclose(vp.evaluate(ts), want, atol=1e-12)
+
+
+@pytest.mark.parametrize("times, points, counts", [
+    (np.zeros(3), np.zeros((1, 3, 2)), None),            # times not (M, K)
+    (np.zeros((1, 3)), np.zeros((3, 2)), None),          # points not (M, K, D)
+    (np.zeros((1, 3)), np.zeros((1, 4, 2)), None),       # K differs
+    (np.zeros((2, 3)), np.zeros((1, 3, 2)), None),       # M differs
+])
+def test_paths_of_mismatched_shapes_are_refused_with_both_shapes(times, points, counts):
+    t, p = np.asarray(times).shape, np.asarray(points).shape
+    with pytest.raises(ValueError, match=re.escape(
+            f"expected times (M, K) and points (M, K, D), got {t} and {p}")):
+        VertexPaths(times, points, counts)
+
+
+@pytest.mark.parametrize("counts", [[3], [2, 3, 3], [1, 3], [2, 4], [[2, 3]]])
+def test_counts_out_of_range_or_of_the_wrong_shape_are_refused(counts):
+    with pytest.raises(ValueError, match=re.escape("counts must be (M,) with 2 <= count <= K")):
+        VertexPaths(np.zeros((2, 3)), np.zeros((2, 3, 2)), counts)
+
+
+def test_paths_keep_float_knots_and_int_counts_whatever_they_are_given():
+    vp = VertexPaths([[0, 1]], [[[0, 0], [1, 2]]])
+    assert vp.times.dtype == vp.points.dtype == np.float64 and vp.counts.dtype == np.int64
+    assert vp.counts.tolist() == [2]
+    vp = VertexPaths([[0, 1, 1]], [[[0, 0], [1, 2], [1, 2]]], counts=np.array([2.0]))
+    assert vp.counts.dtype == np.int64
+    empty = VertexPaths.from_lists([], [])
+    assert empty.points.shape == (0, 2, 2) and empty.dim == 2
+    one = VertexPaths.from_lists([[0, 1]], [[[0, 0, 0], [1, 1, 1]]])
+    assert one.dim == 3 and one.points.dtype == np.float64
