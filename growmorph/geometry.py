@@ -107,9 +107,7 @@ def as_ring(shape, name: str = "shape") -> np.ndarray:
             raise InvalidShapeError(
                 f"{name}: expected a Polygon or an (N, 2) array, got a {shape.geom_type}"
             )
-        if shape.is_empty:
-            raise InvalidShapeError(f"{name}: the polygon is empty")
-        shape = np.asarray(shape.exterior.coords)
+        shape = np.asarray(shape.exterior.coords)  # not empty: refused above
     try:
         pts = np.array(shape, dtype=np.float64)  # a copy: the caller's array stays as it was
     except (TypeError, ValueError) as err:

@@ -405,3 +405,30 @@ def test_bounding_box_and_scale_are_the_corners_and_diagonal_of_any_point_stack(
     assert scale_of(pts) == max(float(np.hypot(*(hi - lo))), TINY)
     assert scale_of(pts[0], pts[-1]) == scale_of(np.concatenate([pts[0], pts[-1]]))
     assert scale_of(np.zeros((3, 2))) == TINY
+
+
+@pytest.mark.parametrize("size", [1e-6, 1.0, 1e6])
+def test_as_ring_flatness_and_zero_area_are_relative_to_the_shape_size(size):
+    # a diamond of vertices off one line by 1e-14 or 1.2e-12 of the size: on a
+    # line at any size (singular value 1.7e-12 of the size, against 2e-12), even
+    # with an area (1.2e-12) the SVD-free shortcut must not take for a shape's
+    for rel in (1e-14, 1.2e-12):
+        flat = size * np.array([[0.0, 0.0], [0.5, -rel], [1.0, 0.0], [0.5, rel]])
+        with pytest.raises(InvalidShapeError, match=r"^source: the polygon has zero area \(all "):
+            as_ring(flat, "source")
+    # a real outline of no area to speak of (a thin L, far from flat): zero area
+    e = 1e-14
+    thin_l = size * np.array([[0, 0], [1, 0], [1, 1], [1 - e, 1], [1 - e, e], [0, e]])
+    with pytest.raises(InvalidShapeError, match=r"^target: the polygon has zero area$"):
+        as_ring(thin_l, "target")
+    # a thin L of 1e-6 of the size is a shape
+    e = 1e-6
+    ok_l = size * np.array([[0, 0], [1, 0], [1, 1], [1 - e, 1], [1 - e, e], [0, e]])
+    assert signed_area(as_ring(ok_l)) == pytest.approx(size**2 * e * (2 - e), rel=1e-6)
+
+
+def test_as_ring_of_one_point_or_of_one_repeated_point_names_the_count():
+    for pts in ([[1.0, 2.0]], [[1.0, 2.0]] * 4):
+        with pytest.raises(InvalidShapeError,
+                           match=r"^shape: a polygon needs at least 3 distinct vertices, 1 provided$"):
+            as_ring(pts)
