@@ -213,6 +213,16 @@ def test_a_frame_collapsed_to_one_point_or_not_finite_is_invalid():
     tri = np.array([[0, 0], [1, 0], [0, 1]], float)
     assert invalid_frames(np.stack([point, point + 1, point])).tolist() == [True] * 3
     assert invalid_frames(np.stack([tri, nan, tri])).tolist() == [False, True, False]
+    # frame by frame: one collapsed frame among valid ones
+    assert invalid_frames(np.stack([tri, point[:3], tri, tri])).tolist() == [False, True, False,
+                                                                              False]
+
+
+def test_frames_of_fewer_than_three_vertices_are_all_invalid():
+    for m in (0, 1, 2):
+        frames = np.arange(5 * m * 2, dtype=float).reshape(5, m, 2)
+        got = invalid_frames(frames)
+        assert got.dtype == bool and got.tolist() == [True] * 5
 
 
 @settings(max_examples=300, deadline=None)
