@@ -8,6 +8,8 @@ morph targets. Methods made of vertex paths are :class:`PathMorph`; others
 ``_evaluate``.
 """
 
+import weakref
+
 import numpy as np
 
 from .errors import InvalidOptionError, check_choice
@@ -151,16 +153,27 @@ class _CertifiedMeta(dict):
 
     def __init__(self, data, morph):
         super().__init__(data)
-        self._morph = morph
+        # weak: a strong reference would make every morph a reference cycle,
+        # freed (with its frames and slot tables) only when the cyclic garbage
+        # collector runs; the editor piled up 30 MB of dead morphs in 1000 edits
+        self._morph = weakref.ref(morph)
 
     def __missing__(self, key):
         if key not in self._KEYS:
             raise KeyError(key)
+        morph = self._morph()
+        if morph is None:
+            raise KeyError(f"{key}: the morph of this meta is gone, and the certificate is "
+                           "computed from it; keep the morph, or read meta while it lives")
         from .certificate import validity  # the certificate builds on morphs
 
-        v = validity(self._morph)
+        v = validity(morph)
         self.update(certified=v.certified, first_invalid_t=v.first_invalid_t, validity=v)
         return self[key]
+
+    def __reduce__(self):
+        # pickled and copied as a plain dict; the morph wraps it again (PathMorph.__setstate__)
+        return dict, (dict(self),)
 
     def get(self, key, default=None):
         try:
@@ -204,6 +217,12 @@ class PathMorph(Morph):
                          _CertifiedMeta(meta, self) if paths.dim == 2 else meta)
         self.paths = paths
         self.interpolation = interpolation
+
+    def __setstate__(self, state):
+        """Unpickled or copied: the lazy certificate of the meta is bound to this morph."""
+        self.__dict__.update(state)
+        if type(self.meta) is dict and self.paths.dim == 2:
+            self.meta = _CertifiedMeta(self.meta, self)
 
     @property
     def n_vertices(self) -> int:

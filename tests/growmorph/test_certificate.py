@@ -255,3 +255,47 @@ def test_repeated_vertices_never_change_the_verdict(points, repeats):
         padded = np.insert(padded, k, padded[k], axis=0)
     valid = shapely.is_valid(shapely.Polygon(ring))
     assert invalid_frames(padded[None]).tolist() == [not valid]
+
+
+def _offset_squares(method="perimeter"):
+    sq = [[0, 0], [2, 0], [2, 2], [0, 2]]
+    return growmorph.morph(sq, [[1, 1], [3, 1], [3, 3], [1, 3]], method=method)
+
+
+def test_a_morph_is_freed_as_soon_as_it_is_dropped_even_with_its_lazy_certificate():
+    # no reference cycle through meta: reference counting alone frees the
+    # morph, its paths and slot tables (the editor makes one per edit)
+    import gc
+    import weakref
+
+    m = _offset_squares()
+    m.frames(1000)  # builds the slot table
+    gone = weakref.ref(m)
+    gc.disable()
+    try:
+        del m
+        assert gone() is None
+    finally:
+        gc.enable()
+
+
+def test_pickled_and_copied_morphs_keep_their_lazy_certificate():
+    import copy
+    import pickle
+
+    m = _offset_squares()
+    want = validity(m)
+    for other in (pickle.loads(pickle.dumps(m)), copy.deepcopy(m)):
+        assert "certified" not in dict(other.meta)  # not computed yet
+        assert other.meta["certified"] == want.certified
+        assert other.meta["validity"] == want
+        np.testing.assert_array_equal(other.at(0.3), m.at(0.3))
+    m.meta["certified"]
+    assert pickle.loads(pickle.dumps(m)).meta["validity"] == want  # computed: carried
+
+
+def test_the_meta_of_a_dropped_morph_says_why_it_has_no_certificate():
+    meta = _offset_squares().meta
+    assert meta.get("certified") is None and meta.get("part_methods")
+    with pytest.raises(KeyError, match="the morph of this meta is gone"):
+        meta["certified"]
