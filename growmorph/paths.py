@@ -130,7 +130,7 @@ class VertexPaths:
         if m == 0:
             return np.empty((len(ts), 0, self.dim))
         order = None
-        if len(ts) > 1 and (np.diff(ts) < 0).any():
+        if len(ts) > 1 and not (ts[1:] >= ts[:-1]).all():  # a NaN counts as unsorted: it goes last
             order = np.argsort(ts, kind="stable")
             ts = ts[order]
         if interpolation == "linear":
@@ -227,7 +227,8 @@ class VertexPaths:
         first = np.searchsorted(ts, self.times, side="left")  # (M, K) frame each knot counts from
         hist = np.bincount((first * m + np.arange(m)[:, None]).ravel(),
                            minlength=(nt + 1) * m)[: nt * m].reshape(nt, m)
-        hist[0] += base
+        if nt:  # no frames: nothing to offset
+            hist[0] += base
         if nt <= 64:
             return np.cumsum(hist, axis=0, out=hist)
         for i in range(1, nt):
@@ -281,7 +282,8 @@ class VertexPaths:
 
         One frame of a fresh morph (the editor's preview) would otherwise pay
         for a table of every knot. 2D points are gathered as complex numbers,
-        as in the table.
+        as in the table (the same bits for finite points; a NaN coordinate of
+        a vertex at rest makes its other coordinate NaN here too).
         """
         m, k = self.times.shape
         d = self.dim

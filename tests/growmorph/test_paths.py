@@ -199,3 +199,21 @@ def test_paths_keep_float_knots_and_int_counts_whatever_they_are_given():
     assert empty.points.shape == (0, 2, 2) and empty.dim == 2
     one = VertexPaths.from_lists([[0, 1]], [[[0, 0, 0], [1, 1, 1]]])
     assert one.dim == 3 and one.points.dtype == np.float64
+
+
+@pytest.mark.parametrize("table", [False, True])
+@pytest.mark.parametrize("interpolation", ["linear", "cubic"])
+def test_no_times_give_no_frames(table, interpolation):
+    vp, _ = random_paths(3)
+    if table:
+        vp._slot_table()
+    assert vp.evaluate([], interpolation).shape == (0, len(vp), vp.dim)
+
+
+@pytest.mark.parametrize("interpolation", ["linear", "cubic"])
+def test_a_nan_time_does_not_move_the_others(interpolation):
+    # np.diff(ts) < 0 is False next to a NaN: the times must still be sorted
+    vp, _ = random_paths(4)
+    got = vp.evaluate([0.7, np.nan, 0.2], interpolation)
+    np.testing.assert_array_equal(got[[0, 2]], vp.evaluate([0.7, 0.2], interpolation))
+    assert np.isnan(got[1]).all()
