@@ -14,7 +14,9 @@ them, so a stage is everything below its function:
 - ``certificate``: :func:`growmorph.validity` (``auto`` only);
 - ``merge``: the parts' paths laid into one set of vertex paths;
 - ``frames(21)``: evaluating 21 frames;
-- ``rest``: what is left (option checks, the morph object, Python glue).
+- ``rest``: what is left (option checks, the morph object, Python glue;
+  also the crossing counts by which ``auto``'s last try picks a method per
+  part, which the dev corpus never reaches: its first try is certified).
 
 The figures are ms per pair, the mean over pairs and runs (a stage's total
 share is what the mean shows; medians of parts do not add up), and the
