@@ -66,7 +66,7 @@ MODULES = {
                                            "tests/growmorph/test_certificate.py",
                                            "tests/growmorph/test_shapes.py",
                                            "tests/growmorph/baselines"]),
-    "paths": ("growmorph/paths.py", ["tests/growmorph/test_paths.py"]),
+    "paths": ("growmorph/paths.py", ["tests/growmorph/test_paths*.py"]),
     "tolerance": ("growmorph/tolerance.py", ["tests/growmorph/test_geometry.py"]),
     "metrics": ("growmorph/study/metrics.py", ["tests/growmorph/study"]),
     "svg_in": ("growmorph/io/svg_in.py", ["tests/growmorph/io/test_svg_in.py",

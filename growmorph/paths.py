@@ -143,7 +143,9 @@ class VertexPaths:
             h = np.take(length, i0)
             dt = np.clip(ts[:, None] - t0, 0.0, h)  # rests before its first knot, after its last
             with np.errstate(divide="ignore", invalid="ignore"):
-                u = np.where(h > 0, dt / h, 1.0)
+                # a segment of no duration is over once its time has come; before
+                # it (segment 0 before the first knot) the vertex is at the first point
+                u = np.where(h > 0, dt / h, ts[:, None] >= t0)
             s = self._pchip_slopes().reshape(m * k, -1)
             pflat = self.points.reshape(m * k, -1)
             u2 = u * u
@@ -155,9 +157,12 @@ class VertexPaths:
             h11 = (u3 - u2) * h
             i1 = i0 + 1
             p0 = np.take(pflat, i0, axis=0)
-            out = (p0 + h01[:, :, None] * (np.take(pflat, i1, axis=0) - p0)
+            p1 = np.take(pflat, i1, axis=0)
+            out = (p0 + h01[:, :, None] * (p1 - p0)
                    + h10[:, :, None] * np.take(s, i0, axis=0)
                    + h11[:, :, None] * np.take(s, i1, axis=0))
+            over = u == 1  # at a segment's end (the last, or a jump) exactly its later knot
+            out[over] = p1[over]
         if order is not None:
             out = out[np.argsort(order)]
         return out
