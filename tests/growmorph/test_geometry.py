@@ -429,6 +429,6 @@ def test_as_ring_flatness_and_zero_area_are_relative_to_the_shape_size(size):
 
 def test_as_ring_of_one_point_or_of_one_repeated_point_names_the_count():
     for pts in ([[1.0, 2.0]], [[1.0, 2.0]] * 4):
-        with pytest.raises(InvalidShapeError,
-                           match=r"^shape: a polygon needs at least 3 distinct vertices, 1 provided$"):
+        with pytest.raises(InvalidShapeError, match=r"^shape: a polygon needs at least 3 "
+                                                     r"distinct vertices, 1 provided$"):
             as_ring(pts)
