@@ -17,7 +17,7 @@ from growmorph.baselines._compatible import (
     triangle_areas,
 )
 from growmorph.errors import InvalidOptionError, UnsupportedShapeError
-from growmorph.geometry import as_ring
+from growmorph.geometry import as_ring, signed_area
 from mesh3d.predicates import orient2d
 
 from ...conftest import circle, square, star
@@ -145,7 +145,11 @@ def test_points_on_one_edge_get_no_chord_between_them(a, b):
 def star_shaped(draw, n_max=14, n_min=3):
     n = draw(st.integers(n_min, n_max))
     radii = np.array(draw(st.lists(st.floats(0.3, 1.5), min_size=n, max_size=n)))
-    jitter = np.array(draw(st.lists(st.floats(0.0, 0.8), min_size=n, max_size=n)))
+    # gaps between neighbours' angles stay under 180 degrees, so that the ring
+    # winds counter-clockwise around the origin (a triangle of jitter 0.8 can
+    # leave a gap of 216 degrees and run clockwise)
+    top = 0.8 if n > 3 else 0.45
+    jitter = np.array(draw(st.lists(st.floats(0.0, top), min_size=n, max_size=n)))
     a = (np.arange(n) + jitter) * 2 * np.pi / n
     ring = np.column_stack([np.cos(a), np.sin(a)]) * radii[:, None]
     shift = np.array([draw(st.floats(-1, 1)), draw(st.floats(-1, 1))])
@@ -197,6 +201,7 @@ def test_joint_triangles_are_optimal_by_brute_force(a, data):
     """Both triangulations minimise their programme's sum over all triangulations (K <= 8)."""
     k = len(a)
     b = data.draw(star_shaped(n_max=k, n_min=k))
+    assert signed_area(a) > 0 and signed_area(b) > 0  # the programme takes ccw rings
     va, vb = interior_diagonals(a), interior_diagonals(b)
     fa, fb = joint_triangles(a, b)
     for faces, own, other, v_own, v_other in ((fa, a, b, va, vb), (fb, b, a, vb, va)):
