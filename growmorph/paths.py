@@ -103,18 +103,11 @@ class VertexPaths:
 
         Segment ``j`` joins knots ``j`` and ``j + 1``; before the first knot a
         vertex is on segment 0, after the last on segment ``count - 2``. The
-        index is the number of inner knots (1 .. count - 2) at or before t,
-        counted for all vertices at once: each inner knot adds one from the
-        first frame at or after it on (a histogram, then a running sum).
+        index is the number of inner knots (1 .. count - 2) at or before t:
+        knot times increase along a path, so the knots at or before t are its
+        first :meth:`_passed` ones, and the inner ones among them follow.
         """
-        m, k = self.times.shape
-        nt = len(ts)
-        q = np.arange(k)[None, :]
-        inner = (q >= 1) & (q < (self.counts - 1)[:, None])
-        rows = np.broadcast_to(np.arange(m)[:, None], (m, k))[inner]
-        first = np.searchsorted(ts, self.times[inner], side="left")
-        hist = np.bincount(first * m + rows, minlength=(nt + 1) * m).reshape(nt + 1, m)
-        return np.cumsum(hist[:nt], axis=0, dtype=np.intp)
+        return np.clip(self._passed(ts) - 1, 0, self.counts - 2)
 
     def evaluate(self, ts, interpolation: str = "linear") -> np.ndarray:
         """Positions at times ``ts``: ``(T, M, D)`` float64.

@@ -241,7 +241,7 @@ class _Source:
         foot = np.where(at_b[..., None], self.b[None], foot)
         dist = np.hypot(*(foot - x[:, None]).transpose(2, 0, 1))
         found = (np.full(n, np.inf), np.zeros((n, 2)), np.zeros(n))  # dist, foot, sigma
-        table = (x, wx, foot, s, at_a, at_b, dist)
+        table = (x, wx, e if self.agrees else -e, foot, s, at_a, at_b, dist)
         # nearest candidates first, lowest edge first among equals. Most points
         # see their nearest foot: one visibility test for all of them; the rest
         # test their other candidates in one go when the table is small (a
@@ -264,16 +264,14 @@ class _Source:
     def _take(self, rows, cols, table, found):
         """Give each of ``rows`` its first visible foot among its candidate ``cols``
         (``(len(rows), c)`` edge indices, in order), in ``found``; return which did."""
-        x, wx, foot, s, at_a, at_b, dist = table
+        x, wx, inward, foot, s, at_a, at_b, dist = table
         best, best_foot, best_sigma = found
         n, c = cols.shape
         r = np.repeat(rows, c)
         j = cols.ravel()
         f = foot[r, j]
         ja, jb = at_a[r, j][:, None], at_b[r, j][:, None]
-        out_e = self.b[j] - self.a[j]
-        if not self.agrees:
-            out_e = -out_e
+        out_e = inward[j]  # the edge's inner half-plane
         vo, vi = self.vertex_wedges
         # the wedge at the foot: the edge's inner half-plane, or the vertex's wedge
         wo = np.where(jb, vo[j + 1], np.where(ja, vo[j], out_e))
