@@ -66,6 +66,21 @@ def test_static_svg_fit_scales_into_the_square():
     d = root.find("s:path", NS).get("d")
     coords = np.array(re.findall(r"-?\d+(?:\.\d+)?", d), float)
     assert coords.min() >= 0 and coords.max() <= 200
+    # the bounding box fills the square but a 5 % margin, centred
+    xy = coords.reshape(-1, 2)
+    np.testing.assert_allclose([xy[:, 0].min(), xy[:, 0].max()], [10, 190], atol=0.01)
+    np.testing.assert_allclose([xy[:, 1].min(), xy[:, 1].max()], [10, 190], atol=0.01)
+
+
+def test_static_svg_unfitted_view_is_the_bounding_box_with_a_margin():
+    ring = np.array([[10.0, -5.0], [30.0, -5.0], [30.0, 3.0], [10.0, 3.0]])
+    root = ET.fromstring(static_svg([ring], size=200, fit=False))
+    x, y, w, h = (float(v) for v in root.get("viewBox").split())
+    pad = 0.05 * 20  # of the longer side
+    # y down: the view starts at the top, -max(y)
+    np.testing.assert_allclose([x, y, w, h], [10 - pad, -3 - pad, 20 + 2 * pad, 8 + 2 * pad])
+    assert float(root.get("width")) == 200
+    assert float(root.get("height")) == pytest.approx(200 * h / w, rel=1e-5)
 
 
 @pytest.mark.parametrize("options, message", [
