@@ -68,7 +68,8 @@ from typing import NamedTuple
 import numpy as np
 import shapely
 
-from .geometry import box_pairs, crossing_frames
+from ._certificate_kernels import collapsed, crossing_candidates, simplify, traces
+from .geometry import crossing_frames
 from .tolerance import TINY, scale_of, tol
 
 #: Time slabs of the broad phase (more: smaller boxes, more of them).
@@ -99,109 +100,6 @@ class Validity(NamedTuple):
     first_invalid_t: float | None
     first_crossing_t: float | None
     reason: str
-
-
-def _cross(u, w):
-    """z-component of the cross product of 2D vectors given as complex numbers."""
-    return u.real * w.imag - u.imag * w.real
-
-
-def _dot(u, w):
-    return u.real * w.real + u.imag * w.imag
-
-
-def _locator(vp):
-    """``positions(rows, ts)``: places of vertices ``rows`` at times ``ts`` (pairwise).
-
-    Places are complex numbers ``x + iy``: arithmetic on them is one pass
-    where an ``(n, 2)`` array takes several.
-
-    The segment of each query comes from one binary search in all inner
-    knots at once, each row's shifted by twice its index (times are in
-    [0, 1]), so that rows never mix; the shifted knots are laid out once
-    for all the queries of one certificate.
-    """
-    m, k = vp.times.shape
-    times, counts = vp.times, vp.counts
-    points = np.ascontiguousarray(vp.points).view(np.complex128)[..., 0]  # (M, K): x + iy
-    if k > 2:
-        q = np.arange(k - 2)[None, :]
-        inner = np.where(q < (counts - 2)[:, None], times[:, 1:-1], 1.5)  # pads: past t
-        flat = (inner + 2.0 * np.arange(m)[:, None]).ravel()  # sorted: rows in order
-
-    def positions(rows, ts):
-        if k > 2:
-            seg = np.searchsorted(flat, ts + 2.0 * rows, side="right") - rows * (k - 2)
-            seg = np.clip(seg, 0, np.maximum(counts[rows] - 2, 0))
-        else:
-            seg = np.zeros(len(rows), np.int64)
-        t0 = times[rows, seg]
-        t1 = times[rows, seg + 1]
-        p0 = points[rows, seg]
-        p1 = points[rows, seg + 1]
-        h = t1 - t0
-        with np.errstate(divide="ignore", invalid="ignore"):
-            f = np.clip(np.where(h > 0, (ts - t0) / h, 1.0), 0.0, 1.0)
-        return p0 + f * (p1 - p0)
-
-    return positions
-
-
-def _positions_of(positions, rows_list, ts_list):
-    """``positions`` of several (rows, ts) queries in one search, split again."""
-    sizes = np.cumsum([len(r) for r in rows_list])[:-1]
-    return np.split(positions(np.concatenate(rows_list), np.concatenate(ts_list)), sizes)
-
-
-def _pieces(vp, rows_of_piece_ends, grid):
-    """Time pieces over which the given vertices all move linearly.
-
-    ``rows_of_piece_ends`` is a tuple of (M,) row arrays (one for a vertex,
-    two for an edge); pieces are also cut at the ``grid`` times, so that each
-    lies in one time slab. Returns (owner, t0, t1, slab) for every piece.
-    """
-    m = len(vp)
-    knots = [vp.times[r] for r in rows_of_piece_ends]
-    allk = np.concatenate(knots + [np.broadcast_to(grid, (m, len(grid)))], axis=1)
-    allk = np.sort(np.clip(allk, 0.0, 1.0), axis=1)
-    t0, t1 = allk[:, :-1], allk[:, 1:]
-    keep = t1 > t0
-    owner = np.broadcast_to(np.arange(m)[:, None], t0.shape)[keep]
-    t0, t1 = t0[keep], t1[keep]
-    slab = np.minimum(np.searchsorted(grid, 0.5 * (t0 + t1), side="right") - 1, len(grid) - 2)
-    return owner, t0, t1, slab
-
-
-def _simplified(vp):
-    """The same motion with the knots where nothing changes dropped.
-
-    A knot between two segments of equal velocity (geodesic growth shares
-    knots between stacked vertices, perimeter growth walks straight core
-    edges) does not bend the motion; fewer knots mean fewer pieces.
-    """
-    from .paths import VertexPaths
-
-    m, k = vp.times.shape
-    if k <= 2:
-        return vp
-    dt = np.diff(vp.times, axis=1)
-    dp = np.diff(vp.points, axis=1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        vel = np.where(dt[..., None] > 0, dp / dt[..., None], np.nan)
-        scale = scale_of(vp.points.reshape(-1, 2))
-        # NaN (a padding step) compares False: such knots stay
-        same = np.all(np.abs(vel[:, 1:] - vel[:, :-1]) <= 1e-9 * scale, axis=2)  # (m, k-2)
-    q = np.arange(k)[None, :]
-    keep = q < vp.counts[:, None]
-    keep[:, 1:-1] &= ~same
-    keep[np.arange(m), vp.counts - 1] = True
-    counts = keep.sum(axis=1)
-    order = np.argsort(~keep, axis=1, kind="stable")
-    kk = int(counts.max())
-    idx = np.minimum(np.arange(kk)[None, :], (counts - 1)[:, None])
-    idx = np.take_along_axis(order, idx, axis=1)
-    return VertexPaths(np.take_along_axis(vp.times, idx, axis=1),
-                       np.take_along_axis(vp.points, idx[..., None], axis=1), counts)
 
 
 def _ring_neighbours(rings, m):
@@ -245,96 +143,20 @@ def first_crossing_time(morph, eps: float | None = None):
     >>> round(first_crossing_time(PathMorph(sq, end, vp, "linear")), 6)
     0.5
     """
-    vp = _simplified(morph.paths)
+    vp = morph.paths
     m = len(vp)
     rings = morph.rings
     if m < 4 and len(rings) == 1:
         return None
-    scale = scale_of(vp.points.reshape(-1, 2))
+    scale = scale_of(vp.points.reshape(-1, 2))  # dropping straight knots keeps the box
     eps = tol.collinear * scale if eps is None else eps
     nxt, prv = _ring_neighbours(rings, m)
-    # pieces of vertex motion and of edge motion, with their swept boxes; cut
-    # into time slabs laid side by side in x, so that long motions give small
-    # boxes and boxes of different slabs never meet
-    grid = np.linspace(0.0, 1.0, _SLABS + 1)
-    vo, v0, v1, vs = _pieces(vp, (np.arange(m),), grid)
-    eo, e0, e1, es = _pieces(vp, (np.arange(m), nxt), grid)
-    positions = _locator(vp)
-    pv0, pv1, pa0, pa1, pb0, pb1 = _positions_of(
-        positions, [vo, vo, eo, eo, nxt[eo], nxt[eo]], [v0, v1, e0, e1, e0, e1])
-    vlo, vhi = _boxes([pv0, pv1], (3.0 * scale) * vs, 0.0)
-    elo, ehi = _boxes([pa0, pa1, pb0, pb1], (3.0 * scale) * es, eps)
-    # nothing starts between two pieces that both rest, and an edge of zero
-    # length (between stacked vertices) cannot be crossed properly
-    v_moves = pv0 != pv1
-    e_moves = (pa0 != pa1) | (pb0 != pb1)
-    e_real = (pa0 != pb0) | (pa1 != pb1)
-    found = []
-    for vsel, esel in ((v_moves, e_real), (~v_moves, e_real & e_moves)):
-        vi, ei = np.flatnonzero(vsel), np.flatnonzero(esel)
-        if len(vi) and len(ei):
-            a, b = box_pairs(vlo[vi], vhi[vi], elo[ei], ehi[ei])
-            found.append((vi[a], ei[b]))
-    if not found:
-        return None
-    iv = np.concatenate([f[0] for f in found])
-    ie = np.concatenate([f[1] for f in found])
-    v, e = vo[iv], eo[ie]
-    lo = np.maximum(v0[iv], e0[ie])
-    hi = np.minimum(v1[iv], e1[ie])
-    keep = (v != e) & (v != nxt[e]) & (hi > lo)
-    iv, ie, v, e, lo, hi = iv[keep], ie[keep], v[keep], e[keep], lo[keep], hi[keep]
-    if not len(v):
-        return None
-    # everything is linear on [lo, hi]: interpolate within the pieces
-    fv = [(x - v0[iv]) / (v1[iv] - v0[iv]) for x in (lo, hi)]
-    fe = [(x - e0[ie]) / (e1[ie] - e0[ie]) for x in (lo, hi)]
-    dq, da, db = pv1 - pv0, pa1 - pa0, pb1 - pb0
-    q0, q1 = (pv0[iv] + f * dq[iv] for f in fv)
-    a0, a1 = (pa0[ie] + f * da[ie] for f in fe)
-    b0, b1 = (pb0[ie] + f * db[ie] for f in fe)
-    # A vertex stacked on an end of the edge for the whole piece (equal to
-    # the bit at both ends of it, all three linear there: equal throughout)
-    # sits on the edge's end, never in its inside: no crossing starts there,
-    # and such pairs are most of the candidates of growth morphs. Any
-    # rounding difference keeps the pair, so this can only skip safely.
-    stacked = ((q0 == a0) & (q1 == a1)) | ((q0 == b0) & (q1 == b1))
-    if stacked.any():
-        live = ~stacked
-        q0, q1, a0, a1, b0, b1 = q0[live], q1[live], a0[live], a1[live], b0[live], b1[live]
-        v, e, lo, hi = v[live], e[live], lo[live], hi[live]
-    roots, ok = _contact_roots(q0, q1, a0, a1, b0, b1, eps, scale)
-    cand_t, cand_v, cand_e = [], [], []
-    for r, good in zip(roots, ok):
-        # a root at the end of a piece is the root at the start of the next
-        # pieces, which are looked at anyway (nothing starts at t = 1)
-        idx = np.flatnonzero(good & ((r < 1.0) | (hi >= 1.0)))
-        cand_t.append(lo[idx] + r[idx] * (hi[idx] - lo[idx]))
-        cand_v.append(v[idx])
-        cand_e.append(e[idx])
-    # a vertex starting or ending a piece on an edge: a knot may turn it across
-    if not sum(len(c) for c in cand_t):
-        return None
-    t = np.concatenate(cand_t)
-    cv = np.concatenate(cand_v)
-    ce = np.concatenate(cand_e)
-    order = np.lexsort((t, ce, cv))
-    t, cv, ce = t[order], cv[order], ce[order]
-    # the same contact seen by two pieces or as a double root: once
-    fresh = np.concatenate([[True], (t[1:] != t[:-1]) | (cv[1:] != cv[:-1]) | (ce[1:] != ce[:-1])])
-    t, cv, ce = t[fresh], cv[fresh], ce[fresh]
-    # look just after each root: half-way to the next root of the same pair,
-    # or a small step if none follows soon
-    same_next = np.concatenate([(cv[1:] == cv[:-1]) & (ce[1:] == ce[:-1]), [False]])
-    nxt_t = np.where(same_next, np.concatenate([t[1:], [1.0]]), 1.0)
-    after = np.minimum(t + np.minimum(0.5 * (nxt_t - t), 1e-6), 1.0)
-    after = np.where(after <= t, np.minimum(t + 1e-9, 1.0), after)
-    crossing = _crosses_after(positions, cv, ce, after, nxt, prv, eps)
-    if len(rings) > 1 and crossing.any():
-        crossing[crossing] = _rings_open(morph, cv[crossing], ce[crossing], after[crossing])
-    if not crossing.any():
-        return None
-    return float(t[crossing].min())
+    times, xs, ys, counts = simplify(vp.times, vp.points, vp.counts, scale)
+    t, cv, ce, after = crossing_candidates(times, xs, ys, counts, nxt, prv, float(eps), scale,
+                                           _SLABS)
+    if len(rings) > 1 and len(t):
+        t = t[_rings_open(morph, cv, ce, after)]
+    return float(t.min()) if len(t) else None
 
 
 def _rings_open(morph, v, e, ts):
@@ -351,72 +173,6 @@ def _rings_open(morph, v, e, ts):
             lo, hi = morph.rings[r]
             out[k] &= open_ring(frame[lo:hi]) is not None
     return out
-
-
-def _contact_roots(q0, q1, a0, a1, b0, b1, eps, scale):
-    """Roots in [0, 1] of ``cross(b - a, q - a)`` with q inside the edge."""
-    e0, de = b0 - a0, (b1 - b0) - (a1 - a0)
-    w0, dw = q0 - a0, (q1 - q0) - (a1 - a0)
-    c0 = _cross(e0, w0)
-    c1 = _cross(e0, dw) + _cross(de, w0)
-    c2 = _cross(de, dw)
-    zero = eps * scale  # cross products are lengths squared
-    moving = (np.abs(c0) + np.abs(c1) + np.abs(c2)) > zero
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        disc = c1 * c1 - 4 * c2 * c0
-        sq = np.sqrt(np.maximum(disc, 0.0))
-        quad = np.abs(c2) > zero
-        r1 = np.where(quad, (-c1 - np.copysign(sq, c1)) / (2 * c2), -c0 / c1)
-        r2 = np.where(quad, c0 / (c2 * r1), np.nan)
-        start = np.abs(c0) <= zero
-        r2 = np.where(start, np.where(quad, -c1 / c2, np.nan), r2)
-        r1 = np.where(start, 0.0, r1)
-    out, oks = [], []
-    for r in (r1, r2):
-        ok = moving & np.isfinite(r) & (r >= 0) & (r <= 1) & (disc >= -zero * zero)
-        rr = np.where(ok, r, 0.0)
-        et = e0 + de * rr
-        wt = w0 + dw * rr
-        s = _dot(et, wt) / np.maximum(_dot(et, et), 1e-300)
-        ok &= (s >= -1e-9) & (s <= 1 + 1e-9)
-        out.append(rr)
-        oks.append(ok)
-    return out, oks
-
-
-def _crosses_after(positions, v, e, ts, nxt, prv_of, eps):
-    """Whether an edge at vertex ``v`` properly crosses edge ``e`` at times ``ts``."""
-    prv = prv_of[v]
-    p, q, r, a, b = _positions_of(positions, [prv, v, nxt[v], e, nxt[e]], [ts] * 5)
-    out = np.zeros(len(v), bool)
-    for (u, w), (pu, pw) in zip(((prv, v), (v, nxt[v])), ((p, q), (q, r))):
-        skip = (u == e) | (u == nxt[e]) | (w == e) | (w == nxt[e])
-        out |= _proper(pu, pw, a, b, eps) & ~skip
-    return out
-
-
-def _proper(p, q, a, b, eps):
-    d1, d2 = q - p, b - a
-    ea = eps * np.abs(d1)
-    eb = eps * np.abs(d2)
-    o1 = _cross(d1, a - p)
-    o2 = _cross(d1, b - p)
-    o3 = _cross(d2, p - a)
-    o4 = _cross(d2, q - a)
-    return ((((o1 > ea) & (o2 < -ea)) | ((o1 < -ea) & (o2 > ea)))
-            & (((o3 > eb) & (o4 < -eb)) | ((o3 < -eb) & (o4 > eb))))
-
-
-def _boxes(corners, shift, pad):
-    """Lower and upper corners, ``(n, 2)``, of the boxes around complex points.
-
-    Each box is moved by ``shift`` in x (its time slab) and grown by ``pad``.
-    """
-    x = np.stack([c.real for c in corners])
-    y = np.stack([c.imag for c in corners])
-    lo = np.column_stack([x.min(axis=0) + shift - pad, y.min(axis=0) - pad])
-    hi = np.column_stack([x.max(axis=0) + shift + pad, y.max(axis=0) + pad])
-    return lo, hi
 
 
 def invalid_frames(frames) -> np.ndarray:
@@ -442,7 +198,7 @@ def invalid_frames(frames) -> np.ndarray:
     g = f if finite.all() else f[finite]
     # closed by us: shapely closes open rings one at a time, three times slower
     rings = shapely.linearrings(np.concatenate([g, g[:, :1]], axis=1))
-    out[finite] = ~shapely.is_simple(rings) | (g == g[:, :1]).all(axis=(1, 2))
+    out[finite] = ~shapely.is_simple(rings) | collapsed(g)
     return out
 
 
@@ -595,48 +351,17 @@ def _endpoint_mismatch(morph):
 
 def _traces(ring, shape) -> bool:
     """Whether ``ring`` runs along ``shape`` exactly: its vertices in order, in the same
-    direction, and every other vertex of ``ring`` on the edge of ``shape`` it lies between.
+    direction, and every other vertex of ``ring`` on the edge of ``shape`` it lies between
+    (within ``tol.length`` of the shape's size), moving forward.
 
     The usual endpoint of a morph is its input with vertices added on its
-    edges; this recognises it without an overlay. False only means "not
-    recognised" (the caller then compares regions).
+    edges; this recognises it without an overlay, in one walk around the
+    ring (:func:`growmorph._certificate_kernels.traces`). False only means
+    "not recognised" (the caller then compares regions).
     """
-    n, m = len(shape), len(ring)
-    if n < 3 or m < n:
-        return False
-    keys = np.ascontiguousarray(ring).view(np.dtype((np.void, 16))).ravel()
-    want = np.ascontiguousarray(shape).view(np.dtype((np.void, 16))).ravel()
-    order = np.argsort(keys, kind="stable")
-    pos = np.searchsorted(keys[order], want)
-    if (pos >= m).any():
-        return False
-    at = order[pos]
-    if (keys[at] != want).any() or len(np.unique(at)) != n:
-        return False
-    first = int(np.argmin(at))  # the input's vertex that the ring meets first
-    at, shape = np.roll(at, -first), np.roll(shape, -first, axis=0)
-    gaps = np.diff(np.concatenate([at, at[:1] + m]))
-    if (gaps <= 0).any() or gaps.sum() != m:
-        return False  # the input's vertices out of order, or visited twice
-    # every ring vertex on the input edge from at[j] to at[j + 1], moving forward
-    edge = np.repeat(np.arange(n), gaps)
-    rolled = np.roll(ring, -int(at[0]), axis=0)
-    a, b = shape[edge], shape[(edge + 1) % n]
-    d = b - a
-    w = rolled - a
-    length2 = (d * d).sum(axis=1)
-    s = (w * d).sum(axis=1) / np.maximum(length2, TINY)
-    off = np.abs(d[:, 0] * w[:, 1] - d[:, 1] * w[:, 0]) / np.sqrt(np.maximum(length2, TINY))
-    run = np.arange(m) - np.repeat(np.cumsum(gaps) - gaps, gaps)
-    inner = run > 0
-    if not inner.any():
-        return True
-    size = scale_of(shape)
-    ok = (off[inner] <= tol.length * size) & (s[inner] > 0) & (s[inner] < 1)
-    # strictly forward along each edge: no vertex turns back (a spike)
-    step = np.diff(s)
-    forward = step[inner[1:]] > 0
-    return bool(ok.all() and forward.all())
+    shape = np.ascontiguousarray(shape, dtype=np.float64)
+    return bool(traces(np.ascontiguousarray(ring, dtype=np.float64), shape,
+                       tol.length * scale_of(shape)))
 
 
 def _rings_endpoint_mismatch(morph):

@@ -1,0 +1,488 @@
+"""The certificate's exact crossing search as compiled loops (see :mod:`growmorph.certificate`).
+
+:func:`growmorph.certificate.first_crossing_time` explains the method; this
+module is its arithmetic, in the same order as the array code it replaced
+(whose results it keeps, tests pin them), but as loops: the broad phase
+meets tens of thousands of box pairs per morph and the narrow phase solves a
+quadratic for each, and as numpy calls over those pairs the gathers and
+temporaries cost ten times the arithmetic.
+
+The layout: paths are ``times (M, K)`` and ``xs, ys (M, K)`` with ``counts``
+knots per path (padded with the last knot), times in [0, 1] and sorted along
+each path. Pieces of motion are the time intervals between consecutive
+knots of one vertex (vertex pieces) or of an edge's two ends (edge pieces),
+cut at the ``slabs`` grid times. Each piece's box is moved in x by its slab
+times ``3 * scale`` (boxes of different slabs never meet, the shapes are
+at most ``scale`` wide).
+
+Functions are written plain and compiled at import by
+:func:`growmorph._jit.kernel` (``NUMBA_DISABLE_JIT=1`` runs them as Python).
+"""
+
+import math
+
+import numpy as np
+
+from ._jit import kernel
+from .tolerance import TINY
+
+__all__ = ["collapsed", "crossing_candidates", "simplify", "traces"]
+
+
+def _place(times, xs, ys, counts, row, t):
+    """Position ``(x, y)`` of vertex ``row`` at time ``t``: linear between its knots.
+
+    The segment is the number of inner knots at or before ``t`` (clipped to
+    the path's last segment); before the first knot and after the last the
+    vertex rests (the fraction is clipped to [0, 1]).
+    """
+    n = counts[row]
+    lo, hi = 1, n - 1  # inner knots 1 .. n - 2: count those <= t
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if times[row, mid] <= t:
+            lo = mid + 1
+        else:
+            hi = mid
+    seg = min(max(lo - 1, 0), max(n - 2, 0))
+    t0 = times[row, seg]
+    h = times[row, seg + 1] - t0
+    f = (t - t0) / h if h > 0 else 1.0
+    f = min(max(f, 0.0), 1.0)
+    x0, y0 = xs[row, seg], ys[row, seg]
+    return x0 + f * (xs[row, seg + 1] - x0), y0 + f * (ys[row, seg + 1] - y0)
+
+
+place = kernel(_place)
+
+
+def _simplify(times, points, counts, scale):
+    """The same motion with the knots where nothing bends dropped: ``(times, xs, ys, counts)``.
+
+    A knot between two segments of equal velocity (each coordinate within
+    ``1e-9 * scale``; geodesic growth shares knots between stacked vertices,
+    perimeter growth walks straight core edges) does not bend the motion,
+    and fewer knots make fewer pieces. Knots next to a segment of no
+    duration stay. The result is padded with each path's last knot.
+    """
+    m, k = times.shape
+    keep = np.zeros((m, k), np.bool_)
+    kept = np.zeros(m, np.int64)
+    tol = 1e-9 * scale
+    for i in range(m):
+        n = counts[i]
+        keep[i, 0] = True
+        for j in range(1, n - 1):
+            dt0 = times[i, j] - times[i, j - 1]
+            dt1 = times[i, j + 1] - times[i, j]
+            same = False
+            if dt0 > 0 and dt1 > 0:
+                same = True
+                for d in range(2):
+                    v0 = (points[i, j, d] - points[i, j - 1, d]) / dt0
+                    v1 = (points[i, j + 1, d] - points[i, j, d]) / dt1
+                    if not abs(v1 - v0) <= tol:
+                        same = False
+            keep[i, j] = not same
+        keep[i, n - 1] = True
+        for j in range(n):
+            kept[i] += keep[i, j]
+    kk = max(2, kept.max()) if m else 2
+    out_t = np.empty((m, kk))
+    out_x = np.empty((m, kk))
+    out_y = np.empty((m, kk))
+    for i in range(m):
+        c = 0
+        for j in range(counts[i]):
+            if keep[i, j]:
+                out_t[i, c] = times[i, j]
+                out_x[i, c] = points[i, j, 0]
+                out_y[i, c] = points[i, j, 1]
+                c += 1
+        for j in range(c, kk):
+            out_t[i, j] = out_t[i, c - 1]
+            out_x[i, j] = out_x[i, c - 1]
+            out_y[i, j] = out_y[i, c - 1]
+    return out_t, out_x, out_y, kept
+
+
+simplify = kernel(_simplify)
+
+
+def _cut(times, counts, rows, grid, out_owner, out_t0, out_t1, out_slab):
+    """Pieces of motion of every vertex (``rows`` one column) or edge (two).
+
+    The knots of the piece's rows and the grid, clipped to [0, 1] and
+    sorted; every two consecutive distinct times make a piece (owner, t0,
+    t1, slab). Returns the number of pieces written.
+    """
+    m, k = times.shape
+    width = rows.shape[1]
+    g = len(grid)
+    buf = np.empty(width * k + g)
+    n = 0
+    for i in range(m):
+        c = 0
+        for w in range(width):
+            r = rows[i, w]
+            for j in range(k):
+                buf[c] = min(max(times[r, j], 0.0), 1.0)
+                c += 1
+        for j in range(g):
+            buf[c] = grid[j]
+            c += 1
+        # sorted in place: a few sorted runs, insertion sort moves little
+        for j in range(1, c):
+            x = buf[j]
+            h = j
+            while h > 0 and buf[h - 1] > x:
+                buf[h] = buf[h - 1]
+                h -= 1
+            buf[h] = x
+        for j in range(c - 1):
+            t0, t1 = buf[j], buf[j + 1]
+            if t1 > t0:
+                mid = 0.5 * (t0 + t1)
+                s = np.searchsorted(grid, mid, side="right") - 1
+                out_owner[n] = i
+                out_t0[n] = t0
+                out_t1[n] = t1
+                out_slab[n] = min(s, g - 2)
+                n += 1
+    return n
+
+
+cut = kernel(_cut)
+
+
+def _cross(ux, uy, wx, wy):
+    return ux * wy - uy * wx
+
+
+cross = kernel(_cross)
+
+
+def _proper(px, py, qx, qy, ax, ay, bx, by, eps):
+    """Whether segments p-q and a-b cross properly (each one's ends strictly on
+    both sides of the other's line, by more than ``eps`` times its length)."""
+    d1x, d1y = qx - px, qy - py
+    d2x, d2y = bx - ax, by - ay
+    ea = eps * math.hypot(d1x, d1y)
+    eb = eps * math.hypot(d2x, d2y)
+    o1 = cross(d1x, d1y, ax - px, ay - py)
+    o2 = cross(d1x, d1y, bx - px, by - py)
+    o3 = cross(d2x, d2y, px - ax, py - ay)
+    o4 = cross(d2x, d2y, qx - ax, qy - ay)
+    return (((o1 > ea and o2 < -ea) or (o1 < -ea and o2 > ea))
+            and ((o3 > eb and o4 < -eb) or (o3 < -eb and o4 > eb)))
+
+
+proper = kernel(_proper)
+
+
+def _contacts(q0x, q0y, q1x, q1y, a0x, a0y, a1x, a1y, b0x, b0y, b1x, b1y, eps, scale, out):
+    """Roots in [0, 1] of ``cross(b - a, q - a)`` (all linear in the piece's own
+    time) with q inside the edge: writes up to two into ``out``, returns how many.
+
+    A double root (the quadratic touching zero) is written twice; a pair
+    that stays on the line (all coefficients about zero) has none: sliding
+    along an edge is not a crossing.
+    """
+    e0x, e0y = b0x - a0x, b0y - a0y
+    dex, dey = (b1x - b0x) - (a1x - a0x), (b1y - b0y) - (a1y - a0y)
+    w0x, w0y = q0x - a0x, q0y - a0y
+    dwx, dwy = (q1x - q0x) - (a1x - a0x), (q1y - q0y) - (a1y - a0y)
+    c0 = cross(e0x, e0y, w0x, w0y)
+    c1 = cross(e0x, e0y, dwx, dwy) + cross(dex, dey, w0x, w0y)
+    c2 = cross(dex, dey, dwx, dwy)
+    zero = eps * scale  # cross products are lengths squared
+    if not (abs(c0) + abs(c1) + abs(c2)) > zero:
+        return 0
+    disc = c1 * c1 - 4 * c2 * c0
+    if not disc >= -zero * zero:
+        return 0
+    sq = math.sqrt(max(disc, 0.0))
+    quad = abs(c2) > zero
+    if abs(c0) <= zero:  # in contact at the start
+        r1 = 0.0
+        r2 = -c1 / c2 if quad else np.nan
+    elif quad:
+        r1 = (-c1 - math.copysign(sq, c1)) / (2 * c2)
+        r2 = c0 / (c2 * r1)
+    else:  # linear (c1 = 0 too: no root; as Python, the kernel would warn)
+        r1 = -c0 / c1 if c1 != 0 else np.nan
+        r2 = np.nan
+    n = 0
+    for r in (r1, r2):
+        if not (np.isfinite(r) and r >= 0 and r <= 1):
+            continue
+        etx, ety = e0x + dex * r, e0y + dey * r
+        wtx, wty = w0x + dwx * r, w0y + dwy * r
+        s = (etx * wtx + ety * wty) / max(etx * etx + ety * ety, 1e-300)
+        if s >= -1e-9 and s <= 1 + 1e-9:
+            out[n] = r
+            n += 1
+    return n
+
+
+contacts = kernel(_contacts)
+
+
+def _crossing_candidates(times, xs, ys, counts, nxt, prv, eps, scale, slabs):
+    """Every contact of a vertex with a non-adjacent edge after which they cross.
+
+    Returns ``(t, v, e, after)``: the time of the contact, the vertex, the
+    edge (by its first vertex) and the time just after, at which the
+    vertex's edges cross the edge properly (see
+    :func:`growmorph.certificate.first_crossing_time`).
+    """
+    m, k = times.shape
+    grid = np.linspace(0.0, 1.0, slabs + 1)
+    shift = 3.0 * scale
+    # pieces of vertex motion and of edge motion, their end positions and boxes
+    own = np.arange(m).reshape(m, 1)
+    vrows = own.copy()
+    erows = np.empty((m, 2), np.int64)
+    erows[:, 0] = own[:, 0]
+    erows[:, 1] = nxt
+    nv_max = m * (k + slabs)
+    ne_max = m * (2 * k + slabs)
+    vo = np.empty(nv_max, np.int64)
+    v0 = np.empty(nv_max)
+    v1 = np.empty(nv_max)
+    vs = np.empty(nv_max, np.int64)
+    nv = cut(times, counts, vrows, grid, vo, v0, v1, vs)
+    eo = np.empty(ne_max, np.int64)
+    e0 = np.empty(ne_max)
+    e1 = np.empty(ne_max)
+    es = np.empty(ne_max, np.int64)
+    ne = cut(times, counts, erows, grid, eo, e0, e1, es)
+    vp = np.empty((nv, 4))  # x0, y0, x1, y1
+    vbox = np.empty((nv, 4))  # xlo, ylo, xhi, yhi
+    v_moves = np.empty(nv, np.bool_)
+    for i in range(nv):
+        x0, y0 = place(times, xs, ys, counts, vo[i], v0[i])
+        x1, y1 = place(times, xs, ys, counts, vo[i], v1[i])
+        vp[i, 0], vp[i, 1], vp[i, 2], vp[i, 3] = x0, y0, x1, y1
+        dx = shift * vs[i]
+        vbox[i, 0] = min(x0, x1) + dx
+        vbox[i, 1] = min(y0, y1)
+        vbox[i, 2] = max(x0, x1) + dx
+        vbox[i, 3] = max(y0, y1)
+        v_moves[i] = (x0 != x1) or (y0 != y1)
+    ep = np.empty((ne, 8))  # a0, a1, b0, b1 as x, y
+    ebox = np.empty((ne, 4))
+    e_moves = np.empty(ne, np.bool_)
+    e_real = np.empty(ne, np.bool_)
+    for i in range(ne):
+        a = eo[i]
+        b = nxt[a]
+        ax0, ay0 = place(times, xs, ys, counts, a, e0[i])
+        ax1, ay1 = place(times, xs, ys, counts, a, e1[i])
+        bx0, by0 = place(times, xs, ys, counts, b, e0[i])
+        bx1, by1 = place(times, xs, ys, counts, b, e1[i])
+        ep[i, 0], ep[i, 1], ep[i, 2], ep[i, 3] = ax0, ay0, ax1, ay1
+        ep[i, 4], ep[i, 5], ep[i, 6], ep[i, 7] = bx0, by0, bx1, by1
+        dx = shift * es[i]
+        ebox[i, 0] = min(min(ax0, ax1), min(bx0, bx1)) + dx - eps
+        ebox[i, 1] = min(min(ay0, ay1), min(by0, by1)) - eps
+        ebox[i, 2] = max(max(ax0, ax1), max(bx0, bx1)) + dx + eps
+        ebox[i, 3] = max(max(ay0, ay1), max(by0, by1)) + eps
+        e_moves[i] = (ax0 != ax1) or (ay0 != ay1) or (bx0 != bx1) or (by0 != by1)
+        # an edge of zero length (between stacked vertices) cannot be crossed properly
+        e_real[i] = (ax0 != bx0) or (ay0 != by0) or (ax1 != bx1) or (ay1 != by1)
+    # broad phase: a sweep in x in two halves (the pairs whose edge box starts
+    # within the vertex box's x range, and those whose vertex box starts
+    # strictly within the edge box's), then the y ranges
+    v_order = np.argsort(vbox[:, 0], kind="mergesort")
+    e_order = np.argsort(ebox[:, 0], kind="mergesort")
+    v_start = vbox[v_order, 0]
+    e_start = ebox[e_order, 0]
+    cap = 1024
+    ct = np.empty(cap)
+    cv = np.empty(cap, np.int64)
+    ce = np.empty(cap, np.int64)
+    nc = 0
+    roots = np.empty(2)
+    for half in range(2):
+        outer = nv if half == 0 else ne
+        for o in range(outer):
+            if half == 0:
+                iv = o
+                first = np.searchsorted(e_start, vbox[iv, 0], side="left")
+                last = np.searchsorted(e_start, vbox[iv, 2], side="right")
+            else:
+                ie = o
+                first = np.searchsorted(v_start, ebox[ie, 0], side="right")  # strictly after
+                last = np.searchsorted(v_start, ebox[ie, 2], side="right")
+            for p in range(first, last):
+                if half == 0:
+                    ie = e_order[p]
+                else:
+                    iv = v_order[p]
+                if not e_real[ie] or not (v_moves[iv] or e_moves[ie]):
+                    continue  # nothing starts between two pieces that both rest
+                if not (ebox[ie, 1] <= vbox[iv, 3] and vbox[iv, 1] <= ebox[ie, 3]):
+                    continue
+                v = vo[iv]
+                e = eo[ie]
+                if v == e or v == nxt[e]:
+                    continue
+                lo = max(v0[iv], e0[ie])
+                hi = min(v1[iv], e1[ie])
+                if not hi > lo:
+                    continue
+                # everything is linear on [lo, hi]: interpolate within the pieces
+                hv = v1[iv] - v0[iv]
+                he = e1[ie] - e0[ie]
+                fv0, fv1 = (lo - v0[iv]) / hv, (hi - v0[iv]) / hv
+                fe0, fe1 = (lo - e0[ie]) / he, (hi - e0[ie]) / he
+                px0, py0, px1, py1 = vp[iv, 0], vp[iv, 1], vp[iv, 2], vp[iv, 3]
+                dqx, dqy = px1 - px0, py1 - py0
+                q0x, q0y = px0 + fv0 * dqx, py0 + fv0 * dqy
+                q1x, q1y = px0 + fv1 * dqx, py0 + fv1 * dqy
+                ax0, ay0, ax1, ay1 = ep[ie, 0], ep[ie, 1], ep[ie, 2], ep[ie, 3]
+                bx0, by0, bx1, by1 = ep[ie, 4], ep[ie, 5], ep[ie, 6], ep[ie, 7]
+                dax, day, dbx, dby = ax1 - ax0, ay1 - ay0, bx1 - bx0, by1 - by0
+                a0x, a0y = ax0 + fe0 * dax, ay0 + fe0 * day
+                a1x, a1y = ax0 + fe1 * dax, ay0 + fe1 * day
+                b0x, b0y = bx0 + fe0 * dbx, by0 + fe0 * dby
+                b1x, b1y = bx0 + fe1 * dbx, by0 + fe1 * dby
+                # A vertex stacked on an end of the edge for the whole piece
+                # (equal to the bit at both ends, all three linear: equal
+                # throughout) sits on the edge's end, never inside it: no
+                # crossing starts there, and such pairs are most of the
+                # candidates of growth morphs. Rounding keeps the pair.
+                if ((q0x == a0x and q0y == a0y and q1x == a1x and q1y == a1y)
+                        or (q0x == b0x and q0y == b0y and q1x == b1x and q1y == b1y)):
+                    continue
+                nr = contacts(q0x, q0y, q1x, q1y, a0x, a0y, a1x, a1y,
+                              b0x, b0y, b1x, b1y, eps, scale, roots)
+                for j in range(nr):
+                    r = roots[j]
+                    # a root at the end of a piece is the root at the start
+                    # of the next pieces, looked at anyway (nothing starts at 1)
+                    if not (r < 1.0 or hi >= 1.0):
+                        continue
+                    if nc == cap:
+                        cap *= 2
+                        ct2 = np.empty(cap)
+                        cv2 = np.empty(cap, np.int64)
+                        ce2 = np.empty(cap, np.int64)
+                        ct2[:nc] = ct[:nc]
+                        cv2[:nc] = cv[:nc]
+                        ce2[:nc] = ce[:nc]
+                        ct, cv, ce = ct2, cv2, ce2
+                    ct[nc] = lo + r * (hi - lo)
+                    cv[nc] = v
+                    ce[nc] = e
+                    nc += 1
+    ct, cv, ce = ct[:nc], cv[:nc], ce[:nc]
+    # by pair, then time: the same contact seen by two pieces or as a double root once
+    order = np.argsort(ct, kind="mergesort")
+    key = cv[order] * m + ce[order]
+    order = order[np.argsort(key, kind="mergesort")]
+    ct, cv, ce = ct[order], cv[order], ce[order]
+    keep = np.ones(nc, np.bool_)
+    for i in range(1, nc):
+        keep[i] = ct[i] != ct[i - 1] or cv[i] != cv[i - 1] or ce[i] != ce[i - 1]
+    ct, cv, ce = ct[keep], cv[keep], ce[keep]
+    nc = len(ct)
+    # look just after each root: half-way to the next root of the same pair,
+    # or a small step if none follows soon; there the vertex's two edges must
+    # cross the edge properly
+    hit = np.zeros(nc, np.bool_)
+    after = np.empty(nc)
+    for i in range(nc):
+        t = ct[i]
+        same_next = i + 1 < nc and cv[i + 1] == cv[i] and ce[i + 1] == ce[i]
+        nxt_t = ct[i + 1] if same_next else 1.0
+        a = min(t + min(0.5 * (nxt_t - t), 1e-6), 1.0)
+        if a <= t:
+            a = min(t + 1e-9, 1.0)
+        after[i] = a
+        v, e = cv[i], ce[i]
+        f = nxt[e]
+        w = nxt[v]
+        u = prv[v]
+        ux, uy = place(times, xs, ys, counts, u, a)
+        qx, qy = place(times, xs, ys, counts, v, a)
+        wx, wy = place(times, xs, ys, counts, w, a)
+        ax, ay = place(times, xs, ys, counts, e, a)
+        bx, by = place(times, xs, ys, counts, f, a)
+        if not (u == e or u == f or v == e or v == f):
+            if proper(ux, uy, qx, qy, ax, ay, bx, by, eps):
+                hit[i] = True
+                continue
+        if not (v == e or v == f or w == e or w == f):
+            hit[i] = proper(qx, qy, wx, wy, ax, ay, bx, by, eps)
+    return ct[hit], cv[hit], ce[hit], after[hit]
+
+
+crossing_candidates = kernel(_crossing_candidates)
+
+
+def _collapsed(frames):
+    """Whether each ``(T, M, 2)`` frame has all its vertices at one point.
+
+    Most frames differ at their second vertex already: the loop stops at
+    the first vertex that is not the first one.
+    """
+    nt, m = frames.shape[0], frames.shape[1]
+    out = np.ones(nt, np.bool_)
+    for i in range(nt):
+        x, y = frames[i, 0, 0], frames[i, 0, 1]
+        for j in range(1, m):
+            if frames[i, j, 0] != x or frames[i, j, 1] != y:
+                out[i] = False
+                break
+    return out
+
+
+collapsed = kernel(_collapsed)
+
+
+def _traces(ring, shape, off_tol):
+    """Whether ``ring`` runs along ``shape``: its vertices in order and every other
+    vertex of ``ring`` strictly inside the edge of ``shape`` it lies on, moving forward.
+
+    One walk around the ring from the first vertex equal to the shape's
+    first: a vertex equal to the next vertex of the shape moves on to the
+    next edge; any other vertex must lie on the current edge (at most
+    ``off_tol`` from its line), strictly between its ends and strictly past
+    the vertex before it (no spike). At the end every shape vertex must
+    have been met. True means the ring's region is the shape's; False only
+    means "not recognised".
+    """
+    n, m = shape.shape[0], ring.shape[0]
+    if n < 3 or m < n:
+        return False
+    start = -1
+    for i in range(m):
+        if ring[i, 0] == shape[0, 0] and ring[i, 1] == shape[0, 1]:
+            start = i
+            break
+    if start < 0:
+        return False
+    k = 0  # the current edge: shape[k] -> shape[k + 1]
+    before = 0.0  # the previous vertex's place along it
+    for step in range(1, m):
+        px, py = ring[(start + step) % m, 0], ring[(start + step) % m, 1]
+        if k + 1 < n and px == shape[k + 1, 0] and py == shape[k + 1, 1]:
+            k += 1
+            before = 0.0
+            continue
+        ax, ay = shape[k, 0], shape[k, 1]
+        b = (k + 1) % n
+        dx, dy = shape[b, 0] - ax, shape[b, 1] - ay
+        wx, wy = px - ax, py - ay
+        length2 = max(dx * dx + dy * dy, TINY)
+        s = (wx * dx + wy * dy) / length2
+        off = abs(dx * wy - dy * wx) / math.sqrt(length2)
+        if not (off <= off_tol and s > 0 and s < 1 and s > before):
+            return False
+        before = s
+    return k == n - 1
+
+
+traces = kernel(_traces)
