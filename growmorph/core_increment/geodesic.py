@@ -40,18 +40,33 @@ distance to C0 measured inside P: at growth radius ``r`` the frame is
 Shortest paths are exact up to rounding: Dijkstra (``scipy.sparse.csgraph``)
 over the visibility graph of P's reflex vertices, with a super-source joined
 to each node by its straight distance to the nearest visible point of C0.
-Visibility is decided in numpy: the interior wedges at the segment's ends,
-orientation tests against the edges of P whose boxes meet the segment, and
-the wedges at boundary vertices it passes through. Only bent paths that
-could be shorter than the straight one are tested.
+Visibility is decided by compiled loops (:mod:`._geodesic_kernels`, the same
+arithmetic as the array code they replaced, bit for bit): the interior wedges
+at the segment's ends, orientation tests against the edges of P whose boxes
+meet the segment, and the wedges at boundary vertices it passes through. Only
+bent paths that could be shorter than the straight one are tested, shortest
+first. The straight feet, the bent paths, the C0-corner search, the node graph
+and the knot sharing run there too; numpy keeps the set-up and the paths.
 """
+
+import bisect
 
 import numpy as np
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
 
-from ..geometry import box_pairs
 from ..tolerance import TINY, scale_of
+from ._geodesic_kernels import (
+    bent_feet_compiled,
+    chain_roots_compiled,
+    corner_search_compiled,
+    node_graph_compiled,
+    padded_paths_compiled,
+    relax_dense_compiled,
+    shared_knots_compiled,
+    straight_feet_compiled,
+    visible_segments_compiled,
+)
 from .growing import GrowthPaths
 
 __all__ = ["DEFAULT_SPACING", "geodesic"]
@@ -62,13 +77,26 @@ DEFAULT_SPACING = 1 / 24
 _DENSE_NODES = 64
 #: Bisection steps for the C1 point where the feet pass over a C0 vertex.
 _BISECTIONS = 18
-#: Up to this many (point, edge) candidates, direct feet are tested in one call.
-_DIRECT_BLOCK = 4096
 _TWO_PI = 2.0 * np.pi
 
 
 def _cross(u, v):
     return u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]
+
+
+_NO_WEDGE = np.zeros((0, 2))
+
+
+def _points(x) -> np.ndarray:
+    """``(n, 2)`` float64, C-contiguous: the layout the compiled loops take."""
+    return np.ascontiguousarray(x, dtype=np.float64)
+
+
+def _wedge_args(w):
+    """``(known, out, in)`` arguments of a compiled loop for wedges ``w`` (or None)."""
+    if w is None:
+        return False, _NO_WEDGE, _NO_WEDGE
+    return True, _points(w[0]), _points(w[1])
 
 
 class _Region:
@@ -82,8 +110,8 @@ class _Region:
             n = len(r)
             a.append(r)
             idx = np.arange(n) + start
-            nxt.append(np.roll(idx, -1))
-            prv.append(np.roll(idx, 1))
+            nxt.append(np.concatenate([idx[1:], idx[:1]]))  # np.roll, without its overhead
+            prv.append(np.concatenate([idx[-1:], idx[:-1]]))
             start += n
         self.v = np.concatenate(a)
         self.next = np.concatenate(nxt)
@@ -99,7 +127,9 @@ class _Region:
         self.ehi = np.maximum(self.ea, self.eb)
         self.wedge_out, self.wedge_in = d_out, d_in
         self._keys = self._order = None
-        self.edge_order = np.argsort(self.elo[:, 0], kind="stable")  # for every box sweep
+        # the region as the compiled visibility tests take it
+        self.kernel_args = (self.ea, self.eb, self.elo, self.ehi, self.wedge_out, self.wedge_in,
+                            float(self.eps_len), float(self.eps_area))
 
     def locate(self, query) -> np.ndarray:
         """Index of the region vertex each query point is, exactly; -1 where none.
@@ -139,54 +169,20 @@ class _Region:
         that leaves both its ends into the interior wedge, crosses no edge
         properly and passes through no boundary vertex to the outside stays
         inside; only with an end of unknown wedge is its midpoint tested too.
+        A segment of rounding size (``eps_len``) is visible wherever it is.
+        The tests are compiled loops, one segment at a time
+        (:func:`._geodesic_kernels.segment_visible`).
         """
-        d = q - p
-        ok = np.ones(len(p), bool)
-        short = np.hypot(d[:, 0], d[:, 1]) <= self.eps_len
-        if wp is not None:
-            ok &= self._in_wedge(d, *wp) | short
-        if wq is not None:
-            ok &= self._in_wedge(-d, *wq) | short
-        idx = np.flatnonzero(ok & ~short)
-        if not len(idx):
-            return ok
-        # only the edges whose boxes meet the segment's can be in its way
-        pi, qi = p[idx], q[idx]
-        lo, hi = np.minimum(pi, qi), np.maximum(pi, qi)
-        si, ei = box_pairs(lo - self.eps_len, hi + self.eps_len, self.elo, self.ehi,
-                           self.edge_order)
-        P, Q = pi[si], qi[si]
-        D = Q - P
-        a, b = self.ea[ei], self.eb[ei]
-        e = b - a
-        o1 = _cross(D, a - P)
-        o2 = _cross(D, b - P)
-        o3 = _cross(e, P - a)
-        o4 = _cross(e, Q - a)
-        eps = self.eps_area
-        bad = (((o1 > eps) & (o2 < -eps)) | ((o1 < -eps) & (o2 > eps))) & (
-            ((o3 > eps) & (o4 < -eps)) | ((o3 < -eps) & (o4 > eps)))
-        # a boundary vertex (each is the start of one edge) the segment passes
-        # through: the segment must stay inside there
-        s = (((a - P) * D).sum(axis=1)) / np.maximum((D * D).sum(axis=1), TINY)
-        on = (np.abs(o1) <= eps) & (s > 1e-9) & (s < 1 - 1e-9) & ~bad
-        if on.any():
-            k = np.flatnonzero(on)
-            dv, vi = D[k], ei[k]
-            good = (self._in_wedge(dv, self.wedge_out[vi], self.wedge_in[vi])
-                    & self._in_wedge(-dv, self.wedge_out[vi], self.wedge_in[vi]))
-            bad[k[~good]] = True
-        hit = np.zeros(len(idx), bool)
-        hit[si[bad]] = True
-        ok[idx[hit]] = False
-        if wp is None or wq is None:
-            mid = np.flatnonzero(ok)
-            if len(mid):
-                ok[mid] = self._covers(0.5 * (p[mid] + q[mid]))
-        return ok
+        p, q = _points(p), _points(q)
+        return visible_segments_compiled(p, q, *_wedge_args(wp), *_wedge_args(wq),
+                                         *self.kernel_args)
 
     def _covers(self, m):
-        """Whether points ``m`` are inside (even-odd) or on the boundary."""
+        """Whether points ``m`` are inside (even-odd) or on the boundary.
+
+        The array form of the compiled test :func:`visible` uses
+        (:func:`._geodesic_kernels.covers_point`); tests check both.
+        """
         a, b = self.ea[None], self.eb[None]
         e = b - a
         my = m[:, 1][:, None]
@@ -205,88 +201,29 @@ class _Source:
     """The contact chain C0: clamped projections, arc-length positions."""
 
     def __init__(self, c0, region: _Region, wedges, agrees: bool):
-        self.a = c0[:-1]
-        self.b = c0[1:]
+        c0 = _points(c0)
+        self.a = np.ascontiguousarray(c0[:-1])
+        self.b = np.ascontiguousarray(c0[1:])
         self.pts = c0
         seg = np.hypot(*(self.b - self.a).T)
         self.sigma = np.concatenate([[0.0], np.cumsum(seg)])  # arc length at each C0 vertex
         self.region = region
-        self.vertex_wedges = wedges  # (out, in) at each C0 vertex, in P's orientation
-        self.agrees = agrees  # C0 runs along P's boundary orientation (P on its left)
+        # (out, in) at each C0 vertex, in P's orientation
+        self.vertex_wedges = (_points(wedges[0]), _points(wedges[1]))
+        self.agrees = bool(agrees)  # C0 runs along P's boundary orientation (P on its left)
 
     def direct(self, x, wx):
         """Straight distance from ``x`` to the nearest visible point of C0.
 
         Returns (dist, foot, sigma) with +inf where no point of C0 is visible.
-        Points go in blocks, so that the (points x C0 edges) tables stay small.
+        Each point's candidate feet (its clamped feet on C0's edges) are tried
+        nearest first, lowest edge first among equals; the first one it sees
+        is taken (:func:`._geodesic_kernels.straight_feet`).
         """
-        block = max(1, 1_000_000 // max(len(self.a), 1))
-        if len(x) <= block:
-            return self._direct(x, wx)
-        parts = [self._direct(x[lo:lo + block],
-                              None if wx is None else (wx[0][lo:lo + block], wx[1][lo:lo + block]))
-                 for lo in range(0, len(x), block)]
-        return tuple(np.concatenate([p[i] for p in parts]) for i in range(3))
-
-    def _direct(self, x, wx):
-        n, k = len(x), len(self.a)
-        e = self.b - self.a
-        el2 = np.maximum((e * e).sum(axis=1), TINY)
-        s = np.clip(((x[:, None] - self.a[None]) * e[None]).sum(axis=2) / el2, 0.0, 1.0)
-        foot = self.a[None] + s[..., None] * e[None]
-        # snap to the vertices so that feet at a vertex are that vertex exactly
-        at_a = s <= 1e-12
-        at_b = s >= 1 - 1e-12
-        foot = np.where(at_a[..., None], self.a[None], foot)
-        foot = np.where(at_b[..., None], self.b[None], foot)
-        dist = np.hypot(*(foot - x[:, None]).transpose(2, 0, 1))
-        found = (np.full(n, np.inf), np.zeros((n, 2)), np.zeros(n))  # dist, foot, sigma
-        table = (x, wx, e if self.agrees else -e, foot, s, at_a, at_b, dist)
-        # nearest candidates first, lowest edge first among equals. Most points
-        # see their nearest foot: one visibility test for all of them; the rest
-        # test their other candidates in one go when the table is small (a
-        # visibility call costs far more than its few segments), else in turn.
-        pending = np.arange(n)
-        seen = self._take(pending, np.argmin(dist, axis=1)[:, None], table, found)
-        pending = pending[~seen]
-        if len(pending) and k > 1:
-            order = np.argsort(dist[pending], axis=1, kind="stable")[:, 1:]
-            if len(pending) * (k - 1) <= _DIRECT_BLOCK:
-                self._take(pending, order, table, found)
-            else:
-                for col in range(k - 1):
-                    if not len(pending):
-                        break
-                    seen = self._take(pending, order[:, col:col + 1], table, found)
-                    pending, order = pending[~seen], order[~seen]
-        return found
-
-    def _take(self, rows, cols, table, found):
-        """Give each of ``rows`` its first visible foot among its candidate ``cols``
-        (``(len(rows), c)`` edge indices, in order), in ``found``; return which did."""
-        x, wx, inward, foot, s, at_a, at_b, dist = table
-        best, best_foot, best_sigma = found
-        n, c = cols.shape
-        r = np.repeat(rows, c)
-        j = cols.ravel()
-        f = foot[r, j]
-        ja, jb = at_a[r, j][:, None], at_b[r, j][:, None]
-        out_e = inward[j]  # the edge's inner half-plane
+        region = self.region
         vo, vi = self.vertex_wedges
-        # the wedge at the foot: the edge's inner half-plane, or the vertex's wedge
-        wo = np.where(jb, vo[j + 1], np.where(ja, vo[j], out_e))
-        wi = np.where(jb, vi[j + 1], np.where(ja, vi[j], -out_e))
-        vis = self.region.visible(x[r], f, None if wx is None else (wx[0][r], wx[1][r]),
-                                  (wo, wi)).reshape(n, c)
-        seen = vis.any(axis=1)
-        pick = np.flatnonzero(seen) * c + np.argmax(vis, axis=1)[seen]  # first visible
-        hit, jh = r[pick], j[pick]
-        best[hit] = dist[hit, jh]
-        best_foot[hit] = f[pick]
-        seg_len = self.sigma[jh + 1] - self.sigma[jh]
-        best_sigma[hit] = np.where(at_a[hit, jh], self.sigma[jh], np.where(
-            at_b[hit, jh], self.sigma[jh + 1], self.sigma[jh] + s[hit, jh] * seg_len))
-        return seen
+        return straight_feet_compiled(_points(x), *_wedge_args(wx), self.a, self.b, self.agrees,
+                                      vo, vi, self.sigma, *region.kernel_args)
 
 
 class _Field:
@@ -299,65 +236,39 @@ class _Field:
         self.nodes = nodes  # region vertex indices of the reflex vertices
         pts = region.v[nodes]
         wn = (region.wedge_out[nodes], region.wedge_in[nodes])
+        self.node_wedges = wn
         r = len(nodes)
         if points is None:
             d0, self.node_foot, self.node_sigma = source.direct(pts, wn)
             self.direct_points = None
         else:
-            both = source.direct(np.vstack([pts, points]),
-                                 (np.vstack([wn[0], wedges[0]]), np.vstack([wn[1], wedges[1]])))
+            both = source.direct(np.concatenate([pts, points]),
+                                 (np.concatenate([wn[0], wedges[0]]),
+                                  np.concatenate([wn[1], wedges[1]])))
             d0, self.node_foot, self.node_sigma = (b[:r] for b in both)
             self.direct_points = tuple(b[r:] for b in both)
-        w = np.full((r, r), np.inf)  # visible node pairs: their distance
-        if r > 1:
-            i, j = np.triu_indices(r, 1)
-            vis = region.visible(pts[i], pts[j], (wn[0][i], wn[1][i]), (wn[0][j], wn[1][j]))
-            i, j = i[vis], j[vis]
-            w[i, j] = w[j, i] = np.hypot(*(pts[i] - pts[j]).T)
+        w = node_graph_compiled(pts, *wn, *region.kernel_args)  # visible node pairs: distance
         self.dist, self.pred = _shortest(d0, w)
         self.pts = pts
-        # the first node of each node's path (the one that sees C0)
-        root = np.arange(r)
-        for _ in range(r):
-            up = self.pred[root]
-            step = up >= 0
-            if not step.any():
-                break
-            root = np.where(step, up, root)
-        self.root = root
+        self.root = chain_roots_compiled(self.pred)  # the first node of each node's path
         self._chains = {}
 
     def query(self, x, wx, direct=None):
         """(dist, via, foot, sigma) of points ``x``; ``via`` is the last reflex node or -1.
 
-        ``direct``: their straight (dist, foot, sigma), if known already.
+        ``direct``: their straight (dist, foot, sigma), if known already. A
+        bent path via node u is ``|x - u| + D(u)`` long: only nodes that could
+        beat the straight distance are tested for visibility, shortest first
+        (:func:`._geodesic_kernels.bent_feet`).
         """
+        x = _points(x)
         dist, foot, sigma = self.source.direct(x, wx) if direct is None else direct
-        via = np.full(len(x), -1)
-        r = len(self.nodes)
-        if r:
-            # a bent path via node u is |x - u| + D(u) long: only nodes that
-            # could beat the straight distance need a visibility test
-            lb = np.hypot(x[:, None, 0] - self.pts[None, :, 0],
-                          x[:, None, 1] - self.pts[None, :, 1]) + self.dist[None, :]
-            i, j = np.nonzero(lb < (dist - 1e-12 * self.region.scale)[:, None])
-            if len(i):
-                vis = self.region.visible(
-                    x[i], self.pts[j], None if wx is None else (wx[0][i], wx[1][i]),
-                    (self.region.wedge_out[self.nodes[j]], self.region.wedge_in[self.nodes[j]]))
-                i, j = i[vis], j[vis]
-            best = np.full((len(x), r), np.inf)
-            best[i, j] = lb[i, j]
-            k = np.argmin(best, axis=1)
-            bk = best[np.arange(len(x)), k]
-            better = bk < dist - 1e-12 * self.region.scale
-            dist = np.where(better, bk, dist)
-            via = np.where(better, k, -1)
-            # the foot and sigma of a bent path are those of its first node
-            first = self.root[np.maximum(via, 0)]
-            foot = np.where(better[:, None], self.node_foot[first], foot)
-            sigma = np.where(better, self.node_sigma[first], sigma)
-        return dist, via, foot, sigma
+        if not len(self.nodes):
+            return dist, np.full(len(x), -1), foot, sigma
+        region = self.region
+        return bent_feet_compiled(
+            x, *_wedge_args(wx), dist, foot, sigma, self.pts, self.dist, *self.node_wedges,
+            self.node_foot, self.node_sigma, self.root, 1e-12 * region.scale, *region.kernel_args)
 
     def chain(self, k: int) -> list:
         """The nodes of node ``k``'s shortest path, from the one that sees C0 to ``k``."""
@@ -369,7 +280,7 @@ class _Field:
     def path(self, x, via, foot):
         """The shortest path of one point: [foot, bends..., x]."""
         bends = self.pts[self.chain(int(via))] if via >= 0 else np.zeros((0, 2))
-        return np.vstack([foot[None], bends, x[None]])
+        return np.concatenate([foot[None], bends, x[None]])
 
     def paths_radii(self, x, via: int, foot):
         """The shortest paths of points ``x`` (n, 2) bent last at node ``via``, and their
@@ -408,18 +319,8 @@ def _shortest(d0, w):
         graph = csr_matrix((vals, (rows, cols)), shape=(r + 1, r + 1))
         dist, pred = dijkstra(graph, directed=True, indices=0, return_predecessors=True)
         return dist[1:], np.where(pred[1:] > 0, pred[1:] - 1, -1)
-    dist = np.asarray(d0, np.float64).copy()
-    pred = np.full(r, -1)
-    for _ in range(r):
-        via = dist[:, None] + w  # via[k, j]: to j through k
-        k = np.argmin(via, axis=0)
-        best = via[k, np.arange(r)]
-        better = best < dist
-        if not better.any():
-            break
-        dist = np.where(better, best, dist)
-        pred = np.where(better, k, pred)
-    return dist, pred
+    return relax_dense_compiled(np.ascontiguousarray(d0, np.float64),
+                                np.ascontiguousarray(w, np.float64))
 
 
 def _densify(chain, spacing):
@@ -435,7 +336,7 @@ def _densify(chain, spacing):
     start = np.repeat(np.arange(len(d)), pieces)
     frac = (np.arange(pieces.sum()) - np.repeat(np.cumsum(pieces) - pieces, pieces))
     frac = frac / np.repeat(pieces, pieces)
-    return np.vstack([chain[start] + frac[:, None] * d[start], chain[-1:]])
+    return np.concatenate([chain[start] + frac[:, None] * d[start], chain[-1:]])
 
 
 def geodesic(c1, c0, closed: bool = False, spacing: float | None = None,
@@ -500,7 +401,7 @@ def geodesic(c1, c0, closed: bool = False, spacing: float | None = None,
     # C0 only through such a corner (a reflex end of C0) bends there
     nodes = region.reflex()
     if closed:
-        chain = np.vstack([outer, outer[:1]])
+        chain = np.concatenate([outer, outer[:1]])
     else:
         chain = c1
     dense = _densify(chain, spacing)
@@ -532,7 +433,7 @@ def geodesic(c1, c0, closed: bool = False, spacing: float | None = None,
         np.concatenate([sigma, [total]])
     if closed:
         ext_sigma = _unwrap(ext_sigma, total)
-    ext_pts = dense if not closed else np.vstack([moving, moving[:1]])
+    ext_pts = dense if not closed else np.concatenate([moving, moving[:1]])
     first_moving = 1 if not closed else 0
     js = np.arange(1, len(c0) - 1) if not closed else np.arange(0, len(c0) - 1)
     reflex = region.turn[c0_idx] < -region.eps_area
@@ -551,7 +452,9 @@ def geodesic(c1, c0, closed: bool = False, spacing: float | None = None,
 
 def _area(ring) -> float:
     x, y = ring[:, 0], ring[:, 1]
-    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+    # the rolled copies as np.roll(., -1) makes them, without its overhead
+    return 0.5 * float(np.dot(x, np.concatenate([y[1:], y[:1]]))
+                       - np.dot(np.concatenate([x[1:], x[:1]]), y))
 
 
 def _chain_wedges(region: _Region, dense, closed, agrees):
@@ -559,7 +462,7 @@ def _chain_wedges(region: _Region, dense, closed, agrees):
     pts = dense[:-1] if closed else dense[1:-1]
     idx = region.locate(pts)
     at_vertex = idx >= 0
-    prev = dense[:-2] if not closed else np.vstack([dense[-2:-1], dense[:-2]])
+    prev = dense[:-2] if not closed else np.concatenate([dense[-2:-1], dense[:-2]])
     nxt = dense[2:] if not closed else dense[1:]
     # on an edge: the half-plane to the left of the chain's direction in the region
     fwd = nxt - pts
@@ -621,38 +524,15 @@ def _insert_c0_vertices(field: _Field, source: _Source, js, ext_pts, ext_sigma, 
     a, b = ext_pts[gap], ext_pts[gap + 1]
     d = b - a
     wedge = (d, -d) if agrees else (-d, d)  # the chain's inner half-plane
-    found = np.zeros(len(js), bool)
-    s_found = np.zeros(len(js))
-    lo, hi = np.zeros(len(js)), np.ones(len(js))
-    searching = reflex[js].copy()
     # A four-way search: three probes per corner and round cut the interval
-    # to a quarter, in one query for all corners (a query's cost is mostly
-    # its fixed part).
-    probes = np.array([0.25, 0.5, 0.75])
-    for _ in range((_BISECTIONS + 1) // 2):
-        act = np.flatnonzero(searching & ~found)
-        if not len(act):
-            break
-        mid = lo[act, None] + (hi[act] - lo[act])[:, None] * probes[None, :]  # (A, 3)
-        x = (a[act, None] + mid[..., None] * d[act, None]).reshape(-1, 2)
-        rep = np.repeat(act, 3)
-        _, _, _, sig = field.query(x, (wedge[0][rep], wedge[1][rep]))
-        sig = sig.reshape(-1, 3)
-        if closed:
-            sig = np.where(sig < ext_sigma[gap[act]][:, None] - 0.5 * source.sigma[-1],
-                           sig + source.sigma[-1], sig)
-        hit = np.abs(sig - want[act, None]) <= eps
-        any_hit = hit.any(axis=1)
-        s_found[act[any_hit]] = mid[any_hit, np.argmax(hit[any_hit], axis=1)]
-        found[act[any_hit]] = True
-        # the feet pass the corner between the last probe below it and the next
-        below = sig < want[act, None]
-        n_below = below.sum(axis=1)
-        new_lo = np.where(n_below > 0, mid[np.arange(len(act)), np.maximum(n_below - 1, 0)],
-                          lo[act])
-        new_hi = np.where(n_below < 3, mid[np.arange(len(act)), np.minimum(n_below, 2)],
-                          hi[act])
-        lo[act], hi[act] = new_lo, new_hi
+    # to a quarter (compiled: :func:`._geodesic_kernels.corner_search`).
+    region = field.region
+    found, s_found = corner_search_compiled(
+        _points(a), _points(d), _points(wedge[0]), _points(wedge[1]), want, reflex[js], eps,
+        (_BISECTIONS + 1) // 2, bool(closed), ext_sigma[gap], float(source.sigma[-1]),
+        source.a, source.b, source.agrees, *source.vertex_wedges, source.sigma,
+        field.pts, field.dist, *field.node_wedges, field.node_foot, field.node_sigma, field.root,
+        1e-12 * region.scale, *region.kernel_args)
     span = ext_sigma[gap + 1] - ext_sigma[gap]
     with np.errstate(divide="ignore", invalid="ignore"):
         frac = np.where(span > 0, (want - ext_sigma[gap]) / span, 0.5)
@@ -691,16 +571,18 @@ def _resolve_riders(entries, source: _Source, closed):
         if paths[i] is not None:
             continue
         j = entries[i][3]
-        left = [h for h in holders if h < i]
-        right = [h for h in holders if h > i]
+        # the nearest holders before and after i (holders are in front order)
+        before = bisect.bisect_left(holders, i)
+        left = holders[before - 1] if before else None
+        right = holders[before] if before < len(holders) else None
         if closed:  # the front is a loop
-            left = left or right[-1:]
-            right = right or left[:1]
+            left = holders[-1] if left is None and right is not None else left
+            right = holders[0] if right is None and left is not None else right
         cand = []
-        if left:
-            cand.append((abs(sig[i] - sig[left[-1]]), left[-1]))
-        if right:
-            cand.append((abs(sig[right[0]] - sig[i]), right[0]))
+        if left is not None:
+            cand.append((abs(sig[i] - sig[left]), left))
+        if right is not None:
+            cand.append((abs(sig[right] - sig[i]), right))
         start = source.pts[j]
         if not cand:  # nothing moves in this part: the corner stays put
             paths[i], radii[i] = np.vstack([start, start]), np.array([0.0, 0.0])
@@ -721,10 +603,10 @@ def _ride_along(paths, radii, i, start, joined):
         p, r = paths[i], radii[i]
         delta = 1e-6 * r[1]
         join = p[0] + (delta / r[1]) * (p[1] - p[0])
-        paths[i] = np.vstack([p[:1], join[None], p[1:]])
+        paths[i] = np.concatenate([p[:1], join[None], p[1:]])
         radii[i] = np.concatenate([r[:1], [delta], r[1:]])
         joined.add(i)
-    return np.vstack([start[None], paths[i][1:]]), radii[i].copy()
+    return np.concatenate([start[None], paths[i][1:]]), radii[i].copy()
 
 
 def _share_knots(paths, radii, scale):
@@ -742,64 +624,17 @@ def _share_knots(paths, radii, scale):
     if not paths:
         return np.zeros((0, 2)), np.zeros(0), np.zeros(0, np.int64), 0
     lens = np.array([len(p) for p in paths])
-    pts = np.concatenate(paths)
-    rad = np.concatenate(radii)
-    owner = np.repeat(np.arange(len(paths)), lens)
-    flat = pts, rad, owner, len(paths)
-    j = np.flatnonzero(owner[:-1] == owner[1:])  # segment j joins knots j and j + 1
-    d = pts[j + 1] - pts[j]
+    pts = _points(np.concatenate(paths))
+    rad = np.concatenate(radii).astype(np.float64, copy=False)
+    owner = np.repeat(np.arange(len(paths), dtype=np.int64), lens)
+    # the steps' directions by numpy's arctan2, as the motions' keys always had
+    # them (the compiled loops' atan2 may differ in the last bit)
+    d = np.diff(pts, axis=0)
     length = np.hypot(d[:, 0], d[:, 1])
-    q = 1e-9 * scale
-    real = length > q
-    j, d, length = j[real], d[real], length[real]
-    if len(j) < 2:
-        return flat
-    u = d / length[:, None]
-    # one motion: the same line, direction and radius along it
-    offset = u[:, 0] * pts[j, 1] - u[:, 1] * pts[j, 0]
-    origin = rad[j] - (u * pts[j]).sum(axis=1)
-    keys = np.column_stack([np.round(np.arctan2(u[:, 1], u[:, 0]) * 1e9),
-                            np.round(offset / q), np.round(origin / q)]).astype(np.int64)
-    # groups of equal keys (a lexsort: np.unique over rows is much slower)
-    o = np.lexsort(keys.T[::-1])
-    ks = keys[o]
-    gid = np.cumsum(np.concatenate([[True], (ks[1:] != ks[:-1]).any(axis=1)])) - 1
-    group = np.empty(len(keys), np.int64)
-    group[o] = gid
-    size = np.bincount(gid)
-    shared = size[group] > 1
-    if not shared.any():
-        return flat
-    # the knots of each motion (starts and ends of its segments), by radius
-    order = np.argsort(group[shared], kind="stable")
-    js, gs = j[shared][order], group[shared][order]
-    big = 4.0 * max(float(np.abs(rad).max()), 1.0) + 1.0  # keeps the groups apart
-    kg = np.concatenate([gs, gs])
-    kr = np.concatenate([rad[js], rad[js + 1]])
-    kp = np.concatenate([pts[js], pts[js + 1]])
-    key = kg * big + kr
-    o = np.argsort(key, kind="stable")
-    key, kr, kp = key[o], kr[o], kp[o]
-    keep = np.concatenate([[True], np.diff(key) > 0])
-    key, kr, kp = key[keep], kr[keep], kp[keep]
-    # each segment takes its motion's knots strictly inside its radius range
-    lo = np.searchsorted(key, gs * big + rad[js], side="right")
-    hi = np.searchsorted(key, gs * big + rad[js + 1], side="left")
-    counts = np.maximum(hi - lo, 0)
-    if not counts.any():
-        return flat
-    total = int(counts.sum())
-    take = np.repeat(lo, counts) + np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts)
-    after = np.repeat(js, counts)  # the inserted knot follows knot ``after``
-    n_knots = len(rad)
-    anchor = np.concatenate([np.arange(n_knots), after])
-    inserted = np.concatenate([np.zeros(n_knots), np.ones(total)])
-    all_r = np.concatenate([rad, kr[take]])
-    o = np.lexsort((all_r, inserted, anchor))
-    all_p = np.concatenate([pts, kp[take]])[o]
-    all_r = all_r[o]
-    all_owner = np.concatenate([owner, owner[after]])[o]
-    return all_p, all_r, all_owner, len(paths)
+    u = np.divide(d, length[:, None], out=np.zeros_like(d), where=length[:, None] > 0)
+    pts, rad, owner = shared_knots_compiled(pts, rad, owner, length,
+                                            np.arctan2(u[:, 1], u[:, 0]), 1e-9 * float(scale))
+    return pts, rad, owner, len(paths)
 
 
 def _pad(pts, rad, owner, n, closed) -> GrowthPaths:
@@ -808,18 +643,7 @@ def _pad(pts, rad, owner, n, closed) -> GrowthPaths:
     if n == 0:
         return GrowthPaths(np.zeros((0, 2, 2)), np.zeros(0, np.int64),
                            radii=np.zeros((0, 2)), closed=closed)
-    start = np.concatenate([[True], owner[1:] != owner[:-1]])
-    keep = start | np.concatenate([[False], np.diff(rad) > 0])
-    pts, rad, owner = pts[keep], rad[keep], owner[keep]
-    counts = np.bincount(owner, minlength=n)
-    pos = np.arange(len(owner)) - np.repeat(np.cumsum(counts) - counts, counts)
-    k = max(2, int(counts.max()))
-    out_p = np.empty((n, k, 2))
-    out_r = np.empty((n, k))
-    last = np.cumsum(counts) - 1
-    out_p[:] = pts[last][:, None]  # padding repeats the last knot
-    out_r[:] = rad[last][:, None]
-    out_p[owner, pos] = pts
-    out_r[owner, pos] = rad
+    out_p, out_r, counts = padded_paths_compiled(_points(pts), np.asarray(rad, np.float64),
+                                                 np.asarray(owner, np.int64), int(n))
     # a path that does not move (a vertex on C0) is two equal knots
     return GrowthPaths(out_p, np.maximum(counts, 2), radii=out_r, closed=closed)

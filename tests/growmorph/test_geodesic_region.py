@@ -363,12 +363,9 @@ def bent_part():
     return c1, c0
 
 
-@pytest.mark.parametrize("block", [geo._DIRECT_BLOCK, 0], ids=["one-call", "in-turn"])
 @pytest.mark.parametrize("shape", [bent_part, snake, spiral_part, l_shape])
-def test_direct_distance_foot_and_sigma_agree_with_the_oracle(shape, block, monkeypatch):
-    # the candidates after the nearest foot go to one visibility call, or
-    # (larger tables) one column at a time: both give the oracle's answer
-    monkeypatch.setattr(geo, "_DIRECT_BLOCK", block)
+def test_direct_distance_foot_and_sigma_agree_with_the_oracle(shape):
+    # the nearest foot first, then the others nearest first: the oracle's answer
     c1, c0 = shape()
     region, source, _, ring = open_part(c1, c0)
     poly = Polygon(ring)

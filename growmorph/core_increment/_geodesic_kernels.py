@@ -1,0 +1,611 @@
+"""Geodesic growing's visibility tests and nearest-source searches as compiled loops.
+
+:mod:`.geodesic` explains the method; this module is its innermost
+arithmetic, written as loops over one point (or segment) at a time instead
+of numpy calls over tables. A visibility query of geodesic growth holds a
+few dozen segments against a few dozen edges, so as numpy calls its cost
+was the calls' overhead, not the arithmetic.
+
+The numbers are those of the array code they replace, bit for bit: every
+expression is written in the array code's order (``a - b`` before the
+product, a sum of two products as ``x0 * y0 + x1 * y1``, the same
+tolerances), and the searches visit their candidates in the order that gives
+the array code's pick (a stable order by distance, the lowest index among
+equal distances). Lengths are ``np.hypot`` (compiled, the C library's
+``hypot``, which numpy's is; Python's own ``math.hypot`` differs from it in
+the last bit, so plain-Python runs use numpy's too). One thing is not the
+same bit for bit: angles come from the C library's ``atan2``, and numpy's
+(vectorised) may differ from it in the last bit. Angles only meet the
+wedge test, whose slack (1e-9 radians) is seven orders above that, so no
+verdict changes unless a direction lies a billionth of a radian off a
+wedge's side to within rounding.
+
+Layout: points and directions are ``(n, 2)`` float64 arrays; the region is
+passed as its edges ``ea -> eb`` with their boxes ``elo, ehi`` and the
+interior wedge ``(wedge_out, wedge_in)`` at each edge's start vertex (each
+boundary vertex starts one edge). A wedge is given as its two sides; an end
+without a wedge has ``has_w`` False and its arrays are ignored.
+
+Functions are written plain and compiled at import by
+:func:`growmorph._jit.kernel` (``NUMBA_DISABLE_JIT=1`` runs them as Python).
+"""
+
+import math
+
+import numpy as np
+
+from .._jit import kernel
+from ..tolerance import TINY
+
+__all__ = ["bent_feet_compiled", "chain_roots_compiled", "corner_search_compiled",
+           "in_wedge_compiled", "node_graph_compiled", "padded_paths_compiled",
+           "relax_dense_compiled", "shared_knots_compiled", "straight_feet_compiled",
+           "visible_segments_compiled"]
+
+_TWO_PI = 2.0 * np.pi
+#: Angular slack of the wedge test (radians), as in ``_Region._in_wedge``.
+_WEDGE_TOL = 1e-9
+
+
+def in_wedge(dx, dy, ox, oy, ix, iy):
+    """Whether direction ``d`` lies in the closed wedge swept CCW from ``o`` to ``i``.
+
+    ``_Region._in_wedge`` for one direction: a zero-width wedge (a spike of the
+    region) is all around; a direction a rounding error clockwise of ``o`` is in.
+    """
+    base = math.atan2(oy, ox)
+    span = np.mod(math.atan2(iy, ix) - base, _TWO_PI)
+    if span < _WEDGE_TOL:
+        span = _TWO_PI
+    ang = np.mod(math.atan2(dy, dx) - base, _TWO_PI)
+    if ang > _TWO_PI - _WEDGE_TOL:
+        ang = 0.0
+    return ang <= span + _WEDGE_TOL
+
+
+in_wedge_compiled = kernel(in_wedge)
+
+
+def covers_point(mx, my, ea, eb, eps_len):
+    """Whether point ``m`` is inside the region (even-odd) or within ``eps_len`` of its boundary."""
+    crossings = 0
+    near = np.inf
+    for k in range(len(ea)):
+        ax, ay, bx, by = ea[k, 0], ea[k, 1], eb[k, 0], eb[k, 1]
+        if (ay <= my) != (by <= my):
+            xi = ax + (my - ay) * (bx - ax) / (by - ay)
+            if mx < xi:
+                crossings += 1
+        ex, ey = bx - ax, by - ay
+        el2 = ex * ex + ey * ey
+        if el2 < TINY:
+            el2 = TINY
+        t = ((mx - ax) * ex + (my - ay) * ey) / el2
+        if t < 0.0:
+            t = 0.0
+        elif t > 1.0:
+            t = 1.0
+        h = np.hypot(ax + t * ex - mx, ay + t * ey - my)
+        if h < near:
+            near = h
+    return crossings % 2 == 1 or near <= eps_len
+
+
+covers_point_compiled = kernel(covers_point)
+
+
+def segment_clear(px, py, qx, qy, ea, eb, elo, ehi, wedge_out, wedge_in, eps_len, eps_area):
+    """Whether segment ``p -> q`` crosses no region edge properly and passes through
+    no boundary vertex to the outside (the ends' wedges are the caller's).
+
+    Only edges whose boxes meet the segment's box grown by ``eps_len`` are
+    tested, as ``geometry.box_pairs`` finds them: a vertex near the segment's
+    line counts as on it only there.
+    """
+    dx, dy = qx - px, qy - py
+    lox, hix = min(px, qx) - eps_len, max(px, qx) + eps_len
+    loy, hiy = min(py, qy) - eps_len, max(py, qy) + eps_len
+    dd = dx * dx + dy * dy
+    if dd < TINY:
+        dd = TINY
+    for k in range(len(ea)):
+        if not (lox <= ehi[k, 0] and elo[k, 0] <= hix and loy <= ehi[k, 1] and elo[k, 1] <= hiy):
+            continue
+        ax, ay, bx, by = ea[k, 0], ea[k, 1], eb[k, 0], eb[k, 1]
+        ex, ey = bx - ax, by - ay
+        o1 = dx * (ay - py) - dy * (ax - px)
+        o2 = dx * (by - py) - dy * (bx - px)
+        o3 = ex * (py - ay) - ey * (px - ax)
+        o4 = ex * (qy - ay) - ey * (qx - ax)
+        if ((o1 > eps_area and o2 < -eps_area) or (o1 < -eps_area and o2 > eps_area)) and (
+                (o3 > eps_area and o4 < -eps_area) or (o3 < -eps_area and o4 > eps_area)):
+            return False
+        # the edge's start vertex on the segment: the segment must stay inside there
+        if abs(o1) <= eps_area:
+            s = ((ax - px) * dx + (ay - py) * dy) / dd
+            if s > 1e-9 and s < 1 - 1e-9:
+                wox, woy = wedge_out[k, 0], wedge_out[k, 1]
+                wix, wiy = wedge_in[k, 0], wedge_in[k, 1]
+                if not (in_wedge_compiled(dx, dy, wox, woy, wix, wiy)
+                        and in_wedge_compiled(-dx, -dy, wox, woy, wix, wiy)):
+                    return False
+    return True
+
+
+segment_clear_compiled = kernel(segment_clear)
+
+
+def segment_visible(px, py, qx, qy, has_wp, wpo, wpi, has_wq, wqo, wqi,
+                    ea, eb, elo, ehi, wedge_out, wedge_in, eps_len, eps_area):
+    """Whether segment ``p -> q`` lies in the closed region (``_Region.visible``
+    for one segment; ``wpo, wpi``: the wedge's sides at ``p`` as (x, y) pairs).
+
+    A segment of rounding size (at most ``eps_len``) is visible wherever it
+    is. Otherwise it must leave each end with a known wedge into that wedge,
+    be clear of the edges, and, with an end of unknown wedge, have its
+    midpoint covered.
+    """
+    dx, dy = qx - px, qy - py
+    if np.hypot(dx, dy) <= eps_len:
+        return True
+    if has_wp and not in_wedge_compiled(dx, dy, wpo[0], wpo[1], wpi[0], wpi[1]):
+        return False
+    if has_wq and not in_wedge_compiled(-dx, -dy, wqo[0], wqo[1], wqi[0], wqi[1]):
+        return False
+    if not segment_clear_compiled(px, py, qx, qy, ea, eb, elo, ehi, wedge_out, wedge_in,
+                                  eps_len, eps_area):
+        return False
+    if has_wp and has_wq:
+        return True
+    return covers_point_compiled(0.5 * (px + qx), 0.5 * (py + qy), ea, eb, eps_len)
+
+
+segment_visible_compiled = kernel(segment_visible)
+
+
+def visible_segments(p, q, has_wp, wp_out, wp_in, has_wq, wq_out, wq_in,
+                     ea, eb, elo, ehi, wedge_out, wedge_in, eps_len, eps_area):
+    """:func:`segment_visible` of every segment ``p[i] -> q[i]``: an ``(n,)`` bool array."""
+    n = len(p)
+    ok = np.empty(n, np.bool_)
+    for i in range(n):
+        ok[i] = segment_visible_compiled(
+            p[i, 0], p[i, 1], q[i, 0], q[i, 1],
+            has_wp, wp_out[i] if has_wp else p[i], wp_in[i] if has_wp else p[i],
+            has_wq, wq_out[i] if has_wq else q[i], wq_in[i] if has_wq else q[i],
+            ea, eb, elo, ehi, wedge_out, wedge_in, eps_len, eps_area)
+    return ok
+
+
+visible_segments_compiled = kernel(visible_segments)
+
+
+def straight_feet(x, has_wx, wx_out, wx_in, a, b, agrees, vertex_out, vertex_in, sigma,
+                  ea, eb, elo, ehi, wedge_out, wedge_in, eps_len, eps_area):
+    """Straight distance from each ``x`` to its nearest visible point of C0 (``_Source.direct``).
+
+    C0's edges are ``a[j] -> b[j]``; ``sigma`` the arc length at its
+    vertices, ``vertex_out/in`` the region's wedges there; ``agrees``: C0 runs
+    with the region's boundary (the region on its left). Each point's
+    candidates are its clamped feet on the edges, a foot within 1e-12 of an
+    edge's end being that vertex exactly; they are tried nearest first
+    (lowest edge first among equal distances), each with the wedge at the
+    foot (the edge's inner half-plane, or the vertex's wedge), and the first
+    visible one is taken.
+
+    Returns ``(dist, foot, sig)``: ``+inf``, ``(0, 0)`` and 0 where no foot is
+    visible.
+    """
+    n, k = len(x), len(a)
+    dist = np.full(n, np.inf)
+    foot = np.zeros((n, 2))
+    sig = np.zeros(n)
+    fx, fy = np.empty(k), np.empty(k)
+    ss, dj = np.empty(k), np.empty(k)
+    wo, wi = np.empty(2), np.empty(2)
+    flip = 1.0 if agrees else -1.0
+    for i in range(n):
+        x0, x1 = x[i, 0], x[i, 1]
+        for j in range(k):
+            ax, ay, bx, by = a[j, 0], a[j, 1], b[j, 0], b[j, 1]
+            ex, ey = bx - ax, by - ay
+            el2 = ex * ex + ey * ey
+            if el2 < TINY:
+                el2 = TINY
+            s = ((x0 - ax) * ex + (x1 - ay) * ey) / el2
+            if s < 0.0:
+                s = 0.0
+            elif s > 1.0:
+                s = 1.0
+            px, py = ax + s * ex, ay + s * ey
+            if s <= 1e-12:
+                px, py = ax, ay
+            if s >= 1 - 1e-12:
+                px, py = bx, by
+            fx[j], fy[j], ss[j] = px, py, s
+            dj[j] = np.hypot(px - x0, py - x1)
+        first = 0
+        for j in range(1, k):
+            if dj[j] < dj[first]:
+                first = j
+        order = np.empty(0, np.int64)
+        for pos in range(k):
+            if pos == 0:
+                j = first
+            else:
+                if pos == 1:
+                    order = np.argsort(dj, kind="mergesort")
+                j = order[pos]
+            s = ss[j]
+            at_a, at_b = s <= 1e-12, s >= 1 - 1e-12
+            if at_b:
+                wo[0], wo[1] = vertex_out[j + 1, 0], vertex_out[j + 1, 1]
+                wi[0], wi[1] = vertex_in[j + 1, 0], vertex_in[j + 1, 1]
+            elif at_a:
+                wo[0], wo[1] = vertex_out[j, 0], vertex_out[j, 1]
+                wi[0], wi[1] = vertex_in[j, 0], vertex_in[j, 1]
+            else:  # the edge's inner half-plane
+                wo[0], wo[1] = flip * (b[j, 0] - a[j, 0]), flip * (b[j, 1] - a[j, 1])
+                wi[0], wi[1] = -wo[0], -wo[1]
+            if segment_visible_compiled(
+                    x0, x1, fx[j], fy[j], has_wx, wx_out[i] if has_wx else wo,
+                    wx_in[i] if has_wx else wi, True, wo, wi,
+                    ea, eb, elo, ehi, wedge_out, wedge_in, eps_len, eps_area):
+                dist[i] = dj[j]
+                foot[i, 0], foot[i, 1] = fx[j], fy[j]
+                if at_a:
+                    sig[i] = sigma[j]
+                elif at_b:
+                    sig[i] = sigma[j + 1]
+                else:
+                    sig[i] = sigma[j] + s * (sigma[j + 1] - sigma[j])
+                break
+    return dist, foot, sig
+
+
+straight_feet_compiled = kernel(straight_feet)
+
+
+def bent_feet(x, has_wx, wx_out, wx_in, dist, foot, sig, node_pts, node_dist, node_out, node_in,
+              node_foot, node_sigma, root, cut, ea, eb, elo, ehi, wedge_out, wedge_in,
+              eps_len, eps_area):
+    """Shortest paths bent at a reflex node where they beat the straight ones (``_Field.query``).
+
+    A path via node ``u`` is ``|x - u| + node_dist[u]`` long; the nodes that
+    beat the straight distance ``dist`` by more than ``cut`` are tried
+    shortest first (lowest node first among equals), and the first one ``x``
+    sees is taken: the shortest visible one. Its foot and sigma are those of
+    ``root[u]``, the first node of its path.
+
+    Returns new ``(dist, via, foot, sig)``; ``via`` is -1 where the straight
+    path stays.
+    """
+    n, r = len(x), len(node_pts)
+    dist, foot, sig = dist.copy(), foot.copy(), sig.copy()
+    via = np.full(n, -1, np.int64)
+    lb = np.empty(r)
+    for i in range(n):
+        x0, x1 = x[i, 0], x[i, 1]
+        limit = dist[i] - cut
+        m = 0
+        for j in range(r):
+            lb[j] = np.hypot(x0 - node_pts[j, 0], x1 - node_pts[j, 1]) + node_dist[j]
+            if lb[j] < limit:
+                m += 1
+        if m == 0:
+            continue
+        order = np.argsort(lb, kind="mergesort")
+        for pos in range(m):
+            j = order[pos]
+            if segment_visible_compiled(
+                    x0, x1, node_pts[j, 0], node_pts[j, 1], has_wx,
+                    wx_out[i] if has_wx else node_out[j], wx_in[i] if has_wx else node_in[j],
+                    True, node_out[j], node_in[j],
+                    ea, eb, elo, ehi, wedge_out, wedge_in, eps_len, eps_area):
+                dist[i] = lb[j]
+                via[i] = j
+                f = root[j]
+                foot[i, 0], foot[i, 1] = node_foot[f, 0], node_foot[f, 1]
+                sig[i] = node_sigma[f]
+                break
+    return dist, via, foot, sig
+
+
+bent_feet_compiled = kernel(bent_feet)
+
+
+def relax_dense(d0, w):
+    """Shortest distances from a super-source and predecessors (``_shortest``'s dense case).
+
+    Bellman-Ford rounds over the full table, each round from the previous
+    round's distances (not updated in place), a node's predecessor the lowest
+    one among equal offers: the array code's rounds, as loops.
+    """
+    r = len(d0)
+    dist = d0.copy()
+    pred = np.full(r, -1, np.int64)
+    for _ in range(r):
+        new_dist, new_pred = dist.copy(), pred.copy()
+        changed = False
+        for j in range(r):
+            kbest = 0
+            best = dist[0] + w[0, j]
+            for k in range(1, r):
+                v = dist[k] + w[k, j]
+                if v < best:
+                    best, kbest = v, k
+            if best < dist[j]:
+                new_dist[j], new_pred[j] = best, kbest
+                changed = True
+        if not changed:
+            break
+        dist, pred = new_dist, new_pred
+    return dist, pred
+
+
+relax_dense_compiled = kernel(relax_dense)
+
+
+def chain_roots(pred):
+    """The first node of each node's predecessor chain (the one whose predecessor is -1)."""
+    r = len(pred)
+    root = np.arange(r)
+    for k in range(r):
+        u = k
+        for _ in range(r):
+            if pred[u] < 0:
+                break
+            u = pred[u]
+        root[k] = u
+    return root
+
+
+chain_roots_compiled = kernel(chain_roots)
+
+
+def node_graph(pts, node_out, node_in, ea, eb, elo, ehi, wedge_out, wedge_in, eps_len, eps_area):
+    """The visibility graph of the reflex nodes: ``w[i, j]`` their distance where they
+    see each other (each end leaves into its wedge), ``+inf`` elsewhere."""
+    r = len(pts)
+    w = np.full((r, r), np.inf)
+    for i in range(r):
+        for j in range(i + 1, r):
+            if segment_visible_compiled(pts[i, 0], pts[i, 1], pts[j, 0], pts[j, 1],
+                                        True, node_out[i], node_in[i], True, node_out[j],
+                                        node_in[j], ea, eb, elo, ehi, wedge_out, wedge_in,
+                                        eps_len, eps_area):
+                h = np.hypot(pts[i, 0] - pts[j, 0], pts[i, 1] - pts[j, 1])
+                w[i, j] = h
+                w[j, i] = h
+    return w
+
+
+node_graph_compiled = kernel(node_graph)
+
+
+def _stable_order(values):
+    """Indices that sort ``values`` stably (equal values keep their order)."""
+    return np.argsort(values, kind="mergesort")
+
+
+stable_order_compiled = kernel(_stable_order)
+
+
+def shared_knots(pts, rad, owner, length, ang, q):
+    """``_share_knots`` after its paths are laid flat: the knots with every segment's
+    motion's knots inserted strictly inside its radius range.
+
+    ``pts, rad, owner``: the knots of all paths, path after path; ``length[k]``
+    and ``ang[k]``: the length and direction angle of the step from knot ``k``
+    to ``k + 1`` (numpy's ``hypot`` and ``arctan2``, computed by the caller so
+    that the keys are the array code's to the bit); ``q``: the length up to
+    which a step is no segment.
+
+    A segment's motion is its key: the rounded angle, offset of its line and
+    radius at the line's origin. Motions are numbered in the lexicographic
+    order of their keys; each motion's knots (its segments' starts, then their
+    ends) are sorted by ``motion * big + radius`` and one of each equal key is
+    kept, the first; every segment takes those of its motion's knots whose key
+    lies strictly between its own ends' keys, in order, after its start.
+
+    Returns ``(pts, rad, owner)``: the inputs themselves when nothing is shared.
+    """
+    nk = len(rad)
+    seg = np.empty(max(nk - 1, 0), np.int64)
+    m = 0
+    for k in range(nk - 1):
+        if owner[k] == owner[k + 1] and length[k] > q:
+            seg[m] = k
+            m += 1
+    if m < 2:
+        return pts, rad, owner
+    seg = seg[:m]
+    keys = np.empty((m, 3), np.int64)
+    for s in range(m):
+        k = seg[s]
+        dx, dy = pts[k + 1, 0] - pts[k, 0], pts[k + 1, 1] - pts[k, 1]
+        u0, u1 = dx / length[k], dy / length[k]
+        offset = u0 * pts[k, 1] - u1 * pts[k, 0]
+        origin = rad[k] - (u0 * pts[k, 0] + u1 * pts[k, 1])
+        keys[s, 0] = np.int64(np.rint(ang[k] * 1e9))
+        keys[s, 1] = np.int64(np.rint(offset / q))
+        keys[s, 2] = np.int64(np.rint(origin / q))
+    # motions numbered in key order (a lexsort as three stable passes)
+    o = stable_order_compiled(keys[:, 2])
+    o = o[stable_order_compiled(keys[o, 1])]
+    o = o[stable_order_compiled(keys[o, 0])]
+    group = np.empty(m, np.int64)
+    size = np.zeros(m, np.int64)
+    g = 0
+    for t in range(m):
+        if t > 0 and (keys[o[t], 0] != keys[o[t - 1], 0] or keys[o[t], 1] != keys[o[t - 1], 1]
+                      or keys[o[t], 2] != keys[o[t - 1], 2]):
+            g += 1
+        group[o[t]] = g
+        size[g] += 1
+    n_shared = 0
+    for s in range(m):
+        if size[group[s]] > 1:
+            n_shared += 1
+    if n_shared == 0:
+        return pts, rad, owner
+    js = np.empty(n_shared, np.int64)
+    gs = np.empty(n_shared, np.int64)
+    c = 0
+    for s in range(m):
+        if size[group[s]] > 1:
+            js[c], gs[c] = seg[s], group[s]
+            c += 1
+    order = stable_order_compiled(gs)
+    js, gs = js[order], gs[order]
+    # the knots of each motion, by key; the first of equal keys kept
+    big = 1.0
+    for k in range(nk):
+        if abs(rad[k]) > big:
+            big = abs(rad[k])
+    big = 4.0 * big + 1.0  # keeps the motions apart
+    key = np.empty(2 * n_shared)
+    kr = np.empty(2 * n_shared)
+    kp = np.empty((2 * n_shared, 2))
+    for c in range(n_shared):
+        for end in range(2):
+            t = c + end * n_shared
+            kr[t] = rad[js[c] + end]
+            kp[t, 0], kp[t, 1] = pts[js[c] + end, 0], pts[js[c] + end, 1]
+            key[t] = float(gs[c]) * big + kr[t]
+    o = stable_order_compiled(key)
+    unique = np.empty(2 * n_shared, np.int64)
+    kept = 0
+    for t in range(2 * n_shared):
+        if t == 0 or key[o[t]] - key[o[t - 1]] > 0:
+            unique[kept] = o[t]
+            kept += 1
+    o = unique[:kept]
+    key, kr, kp = key[o], kr[o], kp[o]
+    # each segment's knots strictly inside its range, by knot after which they go
+    first = np.full(nk, 0, np.int64)
+    last = np.full(nk, 0, np.int64)
+    total = 0
+    for c in range(n_shared):
+        g = float(gs[c]) * big
+        lo = np.searchsorted(key, g + rad[js[c]], side="right")
+        hi = np.searchsorted(key, g + rad[js[c] + 1], side="left")
+        if hi > lo:
+            first[js[c]], last[js[c]] = lo, hi
+            total += hi - lo
+    if total == 0:
+        return pts, rad, owner
+    out_p = np.empty((nk + total, 2))
+    out_r = np.empty(nk + total)
+    out_o = np.empty(nk + total, np.int64)
+    t = 0
+    for k in range(nk):
+        out_p[t, 0], out_p[t, 1], out_r[t], out_o[t] = pts[k, 0], pts[k, 1], rad[k], owner[k]
+        t += 1
+        for i in range(first[k], last[k]):
+            out_p[t, 0], out_p[t, 1], out_r[t], out_o[t] = kp[i, 0], kp[i, 1], kr[i], owner[k]
+            t += 1
+    return out_p, out_r, out_o
+
+
+shared_knots_compiled = kernel(shared_knots)
+
+
+def padded_paths(pts, rad, owner, n):
+    """``_pad``'s layout: ``(points (n, k, 2), radii (n, k), counts (n,))`` of the flat
+    knots, a knot dropped where its radius does not exceed its predecessor's on the
+    same path, every path padded with its last knot."""
+    total = len(rad)
+    keep = np.empty(total, np.bool_)
+    counts = np.zeros(n, np.int64)
+    for t in range(total):
+        keep[t] = t == 0 or owner[t] != owner[t - 1] or rad[t] - rad[t - 1] > 0
+        if keep[t]:
+            counts[owner[t]] += 1
+    k = 2
+    for i in range(n):
+        if counts[i] > k:
+            k = counts[i]
+    kept = np.flatnonzero(keep)
+    out_p = np.empty((n, k, 2))
+    out_r = np.empty((n, k))
+    end = 0
+    for i in range(n):
+        end += counts[i]
+        last = kept[end - 1]  # as numpy indexes: -1 is the last knot
+        for c in range(k):
+            out_p[i, c, 0], out_p[i, c, 1], out_r[i, c] = pts[last, 0], pts[last, 1], rad[last]
+    t = 0
+    for i in range(n):  # block i of the kept knots is path i's
+        for c in range(counts[i]):
+            src = kept[t]
+            out_p[owner[src], c, 0], out_p[owner[src], c, 1] = pts[src, 0], pts[src, 1]
+            out_r[owner[src], c] = rad[src]
+            t += 1
+    return out_p, out_r, counts
+
+
+padded_paths_compiled = kernel(padded_paths)
+
+
+def corner_search(a, d, wo, wi, want, searching, eps, rounds, closed, gap_sigma, total,
+                  c0_a, c0_b, agrees, c0_out, c0_in, c0_sigma,
+                  node_pts, node_dist, node_out, node_in, node_foot, node_sigma, root, cut,
+                  ea, eb, elo, ehi, wedge_out, wedge_in, eps_len, eps_area):
+    """The point of each C1 gap ``a -> a + d`` where the feet pass over C0 arc length
+    ``want`` (``_insert_c0_vertices``' four-way search).
+
+    Per corner (where ``searching``) and round: three probes at a quarter, a
+    half and three quarters of the interval ``[lo, hi]`` (from ``[0, 1]``);
+    each probe's foot position on C0 is that of its shortest path (straight
+    or bent at a node, as ``_Field.query`` finds it, with the gap's wedge
+    ``(wo, wi)``; on a ``closed`` C0 a position more than half the length
+    below the gap's start ``gap_sigma`` is taken one lap on). A probe within
+    ``eps`` of ``want`` is the answer (the first such); else the interval
+    becomes the one between the last probe below ``want`` and the next.
+
+    Returns ``(found, s)``: whether a probe hit, and its fraction along the gap.
+    """
+    n = len(want)
+    found = np.zeros(n, np.bool_)
+    s_found = np.zeros(n)
+    x = np.empty((3, 2))
+    xo, xi = np.empty((3, 2)), np.empty((3, 2))
+    mid = np.empty(3)
+    for c in range(n):
+        if not searching[c]:
+            continue
+        lo, hi = 0.0, 1.0
+        for p in range(3):
+            xo[p, 0], xo[p, 1], xi[p, 0], xi[p, 1] = wo[c, 0], wo[c, 1], wi[c, 0], wi[c, 1]
+        for _ in range(rounds):
+            for p in range(3):
+                mid[p] = lo + (hi - lo) * (0.25 * (p + 1))
+                x[p, 0], x[p, 1] = a[c, 0] + mid[p] * d[c, 0], a[c, 1] + mid[p] * d[c, 1]
+            dist, foot, sig = straight_feet_compiled(
+                x, True, xo, xi, c0_a, c0_b, agrees, c0_out, c0_in, c0_sigma,
+                ea, eb, elo, ehi, wedge_out, wedge_in, eps_len, eps_area)
+            if len(node_pts):
+                dist, via, foot, sig = bent_feet_compiled(
+                    x, True, xo, xi, dist, foot, sig, node_pts, node_dist, node_out, node_in,
+                    node_foot, node_sigma, root, cut, ea, eb, elo, ehi, wedge_out, wedge_in,
+                    eps_len, eps_area)
+            hit, below = -1, 0
+            for p in range(3):
+                s = sig[p]
+                if closed and s < gap_sigma[c] - 0.5 * total:
+                    s = s + total
+                if hit < 0 and abs(s - want[c]) <= eps:
+                    hit = p
+                if s < want[c]:
+                    below += 1
+            if hit >= 0:
+                found[c], s_found[c] = True, mid[hit]
+                break
+            new_lo = mid[below - 1] if below > 0 else lo
+            new_hi = mid[below] if below < 3 else hi
+            lo, hi = new_lo, new_hi
+    return found, s_found
+
+
+corner_search_compiled = kernel(corner_search)
