@@ -154,7 +154,7 @@ class _CertifiedMeta(dict):
     def __init__(self, data, morph):
         super().__init__(data)
         # weak: a strong reference would make every morph a reference cycle,
-        # freed (with its frames and slot tables) only when the cyclic garbage
+        # freed (with its frames) only when the cyclic garbage
         # collector runs; the editor piled up 30 MB of dead morphs in 1000 edits
         self._morph = weakref.ref(morph)
 

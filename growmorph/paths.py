@@ -1,10 +1,13 @@
 """Vertex paths: for each of M vertices a polyline of positions with knot times.
 
 This is the thesis's vertex path, the list of tuples ``(t_j, P_j)`` (8.2.1),
-stored padded so that evaluation is vectorised over vertices and times:
+stored padded so that evaluation works on whole arrays (linear: one compiled
+pass over the frames, :mod:`growmorph._paths_kernel`; cubic: numpy over
+vertices and times):
 
-- ``times``  : (M, K) float64, strictly increasing per path up to its count,
-  then padded with the last time;
+- ``times``  : (M, K) float64, increasing per path up to its count (two
+  equal times: a segment of no duration, a jump), then padded with the last
+  time;
 - ``points`` : (M, K, D) float64, padded with the last point;
 - ``counts`` : (M,) int64, knots per path, >= 2 (a fixed vertex is a path
   of two equal knots).
@@ -17,6 +20,7 @@ coordinate, which never overshoots the two knots it joins.
 
 import numpy as np
 
+from ._paths_kernel import planar_frames, spatial_frames
 from .errors import check_choice
 
 __all__ = ["INTERPOLATIONS", "VertexPaths"]
@@ -57,7 +61,6 @@ class VertexPaths:
         self.points = points
         self.counts = counts
         self._slopes = None  # PCHIP slopes, computed on first cubic evaluation
-        self._seg = None  # linear slot table (_slot_table), built on first large evaluation
 
     @classmethod
     def from_lists(cls, times, points):
@@ -166,53 +169,8 @@ class VertexPaths:
         h[:, :-1] = np.diff(self.times, axis=1)
         return h
 
-    def _slot_table(self):
-        """The linear motion table (cached): per path K + 1 slots of (start time, point, velocity).
-
-        Slot ``s`` of a path is its motion once ``s`` of its knots have
-        passed: slot 0 rests at the first point, slot ``s`` leaves knot
-        ``s - 1`` with the velocity of the segment that starts there, and
-        the slots from the last knot on (the padding) rest at the last point.
-        A point is ``P0 + (t - T0) * V``: exactly the knot at ``t = T0``, and
-        exactly still for a vertex at rest (V = 0), so stacked vertices with
-        shared knots coincide to the last bit. A segment of no duration is
-        never a slot anyone is on (both its knots have passed at once).
-        Points of 2D paths are stored as complex numbers, so that one gather
-        moves both coordinates.
-        """
-        if self._seg is None:
-            m, k = self.times.shape
-            d = self.dim
-            h = self._durations()
-            step = np.zeros_like(self.points)
-            step[:, :-1] = np.diff(self.points, axis=1)
-            vel = np.zeros_like(step)
-            np.divide(step, h[:, :, None], out=vel, where=h[:, :, None] > 0)
-            t0 = np.concatenate([self.times[:, :1], self.times], axis=1)
-            p0 = np.concatenate([self.points[:, :1], self.points], axis=1)
-            v = np.concatenate([np.zeros((m, 1, d)), vel], axis=1)
-            if d == 2:
-                p0 = np.ascontiguousarray(p0).view(np.complex128).ravel()
-                v = np.ascontiguousarray(v).view(np.complex128).ravel()
-            else:  # coordinates first, each contiguous
-                p0 = np.ascontiguousarray(p0.reshape(m * (k + 1), d).T)
-                v = np.ascontiguousarray(v.reshape(m * (k + 1), d).T)
-            self._seg = (t0.ravel(), p0, v)
-        return self._seg
-
-    def _slots(self, ts) -> np.ndarray:
-        """``(T, M)`` flat slot (see :meth:`_slot_table`) of every vertex at each sorted time.
-
-        The slot is the number of the path's knots at or before t, plus the
-        row's offset: each knot adds one from the first frame at or after
-        it on (a histogram, then a running sum down the frames, row by row:
-        ``np.cumsum`` along the first axis is several times slower).
-        """
-        m, k = self.times.shape
-        return self._passed(ts, np.arange(m) * (k + 1))
-
-    def _passed(self, ts, base=0) -> np.ndarray:
-        """``(T, M)`` number of each path's knots at or before each sorted time, plus ``base``.
+    def _passed(self, ts) -> np.ndarray:
+        """``(T, M)`` number of each path's knots at or before each sorted time (cubic evaluation).
 
         Each knot adds one from the first frame at or after it on: a
         histogram, then a running sum down the frames. For a few frames that
@@ -225,8 +183,6 @@ class VertexPaths:
         first = np.searchsorted(ts, self.times, side="left")  # (M, K) frame each knot counts from
         hist = np.bincount((first * m + np.arange(m)[:, None]).ravel(),
                            minlength=(nt + 1) * m)[: nt * m].reshape(nt, m)
-        if nt:  # no frames: nothing to offset
-            hist[0] += base
         if nt <= 64:
             return np.cumsum(hist, axis=0, out=hist)
         for i in range(1, nt):
@@ -234,78 +190,18 @@ class VertexPaths:
         return hist
 
     def _linear(self, ts) -> np.ndarray:
-        """Linear evaluation at sorted times, ``(T, M, D)``.
+        """Linear evaluation at sorted times, ``(T, M, D)``: one compiled pass over the frames.
 
-        Worked through in blocks of frames that fit in the cache, with the
-        temporaries reused: with fresh frame-sized temporaries the page
-        faults alone cost as much as the arithmetic.
+        :mod:`growmorph._paths_kernel` states the arithmetic: each vertex
+        keeps its current motion and recomputes it only when a knot passes,
+        with no table of every knot to build first (one frame costs as
+        little as the editor's preview needs).
         """
-        m, k = self.times.shape
-        d = self.dim
-        nt = len(ts)
-        if self._seg is None and nt * m * k <= 65536:
-            return self._linear_direct(ts)
-        t0, p0, v = self._slot_table()
-        idx = self._slots(ts)
-        rows = max(1, 16384 // m)
-        dt = np.empty((min(rows, nt), m))
-        if d == 2:
-            out = np.empty((nt, m), np.complex128)
-            tmp = np.empty((min(rows, nt), m), np.complex128)
-        else:
-            out = np.empty((nt, m, d))
-            tmp = np.empty((min(rows, nt), m))
-        for a in range(0, nt, rows):
-            b = min(a + rows, nt)
-            i, dd, tt = idx[a:b], dt[: b - a], tmp[: b - a]
-            np.take(t0, i, out=dd)
-            np.subtract(ts[a:b, None], dd, out=dd)
-            if d == 2:  # both coordinates at once, as complex numbers
-                o = out[a:b]
-                np.take(v, i, out=o)
-                o *= dd
-                np.take(p0, i, out=tt)
-                o += tt
-                continue
-            for c in range(d):
-                o = out[a:b, :, c]
-                np.take(v[c], i, out=tt)
-                tt *= dd
-                np.take(p0[c], i, out=o)
-                o += tt
-        return out.view(np.float64).reshape(nt, m, 2) if d == 2 else out
-
-    def _linear_direct(self, ts) -> np.ndarray:
-        """:meth:`_linear` without building the table, for a few frames (the same numbers).
-
-        One frame of a fresh morph (the editor's preview) would otherwise pay
-        for a table of every knot. 2D points are gathered as complex numbers,
-        as in the table (the same bits for finite points; a NaN coordinate of
-        a vertex at rest makes its other coordinate NaN here too).
-        """
-        m, k = self.times.shape
-        d = self.dim
-        passed = self._passed(ts)  # knots at or before t
-        base = np.arange(m) * k
-        i = np.maximum(passed - 1, 0) + base
-        i1 = np.minimum(passed, k - 1) + base
-        times = self.times.ravel()
-        t0 = np.take(times, i)
-        h = np.take(times, i1) - t0
-        moving = h > 0  # before the first knot and after the last, i == i1: h = 0
-        if d == 2:
-            points = np.ascontiguousarray(self.points).view(np.complex128).ravel()
-            p0 = np.take(points, i)
-            step = (np.take(points, i1) - p0).view(np.float64).reshape(len(ts), m, 2)
-            # per coordinate, as the table does (a complex division by a real
-            # multiplies by its reciprocal: other bits); at rest, 0 = step / inf
-            v = (step / np.where(moving, h, np.inf)[..., None]).view(np.complex128)[..., 0]
-            return (p0 + (ts[:, None] - t0) * v).view(np.float64).reshape(len(ts), m, 2)
-        points = self.points.reshape(m * k, d)
-        p0 = np.take(points, i, axis=0)
-        v = np.zeros_like(p0)
-        np.divide(np.take(points, i1, axis=0) - p0, h[..., None], out=v, where=moving[..., None])
-        return p0 + (ts[:, None] - t0)[..., None] * v
+        m, _ = self.times.shape
+        out = np.empty((len(ts), m, self.dim))
+        frames = planar_frames if self.dim == 2 else spatial_frames
+        return frames(np.ascontiguousarray(ts), np.ascontiguousarray(self.times),
+                      np.ascontiguousarray(self.points), np.ascontiguousarray(self.counts), out)
 
     def _pchip_slopes(self) -> np.ndarray:
         """Fritsch-Carlson monotone slopes per knot, (M, K, D); padding gets 0."""

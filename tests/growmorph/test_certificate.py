@@ -264,12 +264,12 @@ def _offset_squares(method="perimeter"):
 
 def test_a_morph_is_freed_as_soon_as_it_is_dropped_even_with_its_lazy_certificate():
     # no reference cycle through meta: reference counting alone frees the
-    # morph, its paths and slot tables (the editor makes one per edit)
+    # morph, its paths (the editor makes one per edit)
     import gc
     import weakref
 
     m = _offset_squares()
-    m.frames(1000)  # builds the slot table
+    m.frames(1000)  # evaluates many frames
     gone = weakref.ref(m)
     gc.disable()
     try:

@@ -122,11 +122,14 @@ def test_few_and_many_frames_agree_with_interpolation_and_each_other(seed, dim):
     vp, rng = random_paths(seed, dim, zero_durations=seed % 2 == 0)
     few = np.sort(np.concatenate([[0.0, 1.0], vp.times.ravel()[:4], rng.uniform(-0.2, 1.2, 6)]))
     many = np.sort(np.concatenate([few, rng.uniform(0, 1, 4000)]))  # past the small path
-    direct = vp.evaluate(few)  # a fresh object: no table yet
+    direct = vp.evaluate(few)  # a fresh object
     np.testing.assert_allclose(direct, reference(vp, few), atol=1e-12)
-    np.testing.assert_allclose(vp.evaluate(many), reference(vp, many), atol=1e-12)
-    # once the table exists, the few frames come from it: the same bits
+    many_out = vp.evaluate(many)
+    np.testing.assert_allclose(many_out, reference(vp, many), atol=1e-12)
+    # a frame's position does not depend on the other frames asked for, nor on
+    # what was evaluated before: the same bits
     np.testing.assert_array_equal(vp.evaluate(few), direct)
+    np.testing.assert_array_equal(many_out[np.searchsorted(many, few)], direct)
 
 
 @pytest.mark.parametrize("frames", [3, 5000])
@@ -160,13 +163,10 @@ def test_cubic_on_many_paths_matches_scipy_pchip_path_by_path():
 @pytest.mark.parametrize("frames", [5, 64, 65, 3000])
 def test_frames_up_to_the_last_knots_time_agree_with_interpolation(frames):
     # the last frame is the time of every path's last knot: knots that first
-    # count at the last frame must count there and nowhere else, in the few-
-    # frame sum and in the row-by-row one
+    # count at the last frame must count there and nowhere else
     vp, _ = random_paths(11)
     ts = np.linspace(0.0, float(vp.times.max()), frames)
     want = reference(vp, ts)
-    np.testing.assert_allclose(vp.evaluate(ts), want, atol=1e-12)
-    vp._slot_table()
     np.testing.assert_allclose(vp.evaluate(ts), want, atol=1e-12)
 
 
@@ -201,12 +201,12 @@ def test_paths_keep_float_knots_and_int_counts_whatever_they_are_given():
     assert one.dim == 3 and one.points.dtype == np.float64
 
 
-@pytest.mark.parametrize("table", [False, True])
+@pytest.mark.parametrize("used", [False, True])
 @pytest.mark.parametrize("interpolation", ["linear", "cubic"])
-def test_no_times_give_no_frames(table, interpolation):
+def test_no_times_give_no_frames(used, interpolation):
     vp, _ = random_paths(3)
-    if table:
-        vp._slot_table()
+    if used:  # whatever an evaluation caches
+        vp.evaluate(np.linspace(0, 1, 100), interpolation)
     assert vp.evaluate([], interpolation).shape == (0, len(vp), vp.dim)
 
 
