@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import shapely
 
-from .geometry import ring_polygon
+from ._arrangement_kernels import face_cycles_compiled
 
 __all__ = ["Arrangement", "arrange"]
 
@@ -22,46 +22,100 @@ __all__ = ["Arrangement", "arrange"]
 class Arrangement:
     """Faces of the overlay of two rings.
 
+    The face cycles and half-edges are arrays (built in one compiled pass,
+    :mod:`growmorph._arrangement_kernels`); :attr:`shells`, :attr:`holes`,
+    :attr:`owner` and :attr:`half_edges` give them as Python objects, built
+    on first use (the decomposition's common case reads the arrays only).
+
     Attributes
     ----------
     points : (V, 2) float64
         Every distinct vertex of the noded outlines; ids index this array.
-    shells : list of (n,) int64
-        Per face its outer cycle of vertex ids, counter-clockwise.
-    holes : list of list of (n,) int64
-        Per face its inner cycles, clockwise (only when a ring lies inside
-        another without touching: containment).
+    ids : (H,) int64
+        The vertex ids of every face cycle, one after the other: per face
+        its outer cycle, counter-clockwise, then its inner cycles, clockwise
+        (only when a ring lies inside another without touching: containment).
+    ring_start : (R + 1,) int64
+        Cycle ``r`` is ``ids[ring_start[r]:ring_start[r + 1]]``.
+    face_start : (F + 1,) int64
+        Face ``f`` has the cycles ``face_start[f]`` to ``face_start[f + 1]``.
+    head, face, twin_face : (H,) int64
+        Per half-edge, one per position of ``ids`` (from the vertex there to
+        the next of its cycle, its face on the left): the next vertex, the
+        face, and the face of the half-edge back (-1: none).
+    repeated : bool
+        Some half-edge belongs to two faces (never for valid faces).
     area : (F,) float64
     in_a, in_b : (F,) bool
         Whether the face lies in the first / second shape.
-    owner : dict
-        ``(u, v) -> face`` for every half-edge with its face on the left.
-    half_edges : list of list of (int, int)
-        Per face its half-edges.
     """
 
     points: np.ndarray
-    shells: list
-    holes: list
+    ids: np.ndarray
+    ring_start: np.ndarray
+    face_start: np.ndarray
+    head: np.ndarray
+    face: np.ndarray
+    twin_face: np.ndarray
+    repeated: bool
     area: np.ndarray
     in_a: np.ndarray
     in_b: np.ndarray
-    owner: dict
-    half_edges: list
-    _neighbours: dict = field(default_factory=dict, repr=False, compare=False)
+    _cache: dict = field(default_factory=dict, repr=False, compare=False)
+
+    @property
+    def shells(self) -> list:
+        """Per face its outer cycle of vertex ids, counter-clockwise."""
+        return self._face_cycles()[0]
+
+    @property
+    def holes(self) -> list:
+        """Per face its inner cycles, clockwise."""
+        return self._face_cycles()[1]
+
+    @property
+    def owner(self) -> dict:
+        """``(u, v) -> face`` for every half-edge with its face on the left."""
+        out = self._cache.get("owner")
+        if out is None:
+            out = dict(zip(zip(self.ids.tolist(), self.head.tolist()), self.face.tolist()))
+            self._cache["owner"] = out
+        return out
+
+    @property
+    def half_edges(self) -> list:
+        """Per face its half-edges, ``(u, v)`` tuples in cycle order."""
+        out = self._cache.get("half_edges")
+        if out is None:
+            edges = list(zip(self.ids.tolist(), self.head.tolist()))
+            lo = self.ring_start[self.face_start].tolist()
+            out = [edges[a:b] for a, b in zip(lo, lo[1:])]
+            self._cache["half_edges"] = out
+        return out
+
+    def _face_cycles(self):
+        out = self._cache.get("cycles")
+        if out is None:
+            bounds = self.ring_start.tolist()
+            rings = [self.ids[a:b] for a, b in zip(bounds, bounds[1:])]
+            fs = self.face_start.tolist()
+            out = ([rings[a] for a in fs[:-1]], [rings[a + 1:b] for a, b in zip(fs, fs[1:])])
+            self._cache["cycles"] = out
+        return out
 
     def cycles(self, face):
         return [self.shells[face], *self.holes[face]]
 
     def neighbours(self, face):
         """Faces sharing at least one edge with ``face`` (computed once per face)."""
-        out = self._neighbours.get(face)
+        key = ("neighbours", face)
+        out = self._cache.get(key)
         if out is None:
             owner = self.owner
             out = {owner.get((v, u)) for u, v in self.half_edges[face]}
             out.discard(None)
             out.discard(face)
-            self._neighbours[face] = out
+            self._cache[key] = out
         return out
 
 
@@ -89,49 +143,22 @@ def arrange(ring_a, ring_b) -> Arrangement:
     ring_a, ring_b : (N, 2) float64
         Normalised rings (see :func:`growmorph.geometry.as_ring`).
     """
-    noded = shapely.node(shapely.multilinestrings([shapely.linearrings(ring_a),
-                                                   shapely.linearrings(ring_b)]))
+    lines_a, lines_b = shapely.linearrings(ring_a), shapely.linearrings(ring_b)
+    noded = shapely.node(shapely.multilinestrings([lines_a, lines_b]))
     # Shells counter-clockwise, holes clockwise: every face on the left of its half-edges.
     faces = shapely.orient_polygons(shapely.get_parts(shapely.polygonize([noded])))
-    n_holes = shapely.get_num_interior_rings(faces)
+    n_holes = shapely.get_num_interior_rings(faces).astype(np.int64)
     rings = shapely.get_rings(faces)  # per face: shell, then its holes
-    sizes = shapely.get_num_coordinates(rings)
+    sizes = shapely.get_num_coordinates(rings).astype(np.int64)
     coords = shapely.get_coordinates(rings)
-    keep = np.ones(len(coords), bool)
-    keep[np.cumsum(sizes) - 1] = False  # drop each ring's closing vertex
-    kept = coords[keep]
-    # x + iy is exact, and sorting complex numbers is much faster than unique rows
-    _, first, inverse = np.unique(kept[:, 0] + 1j * kept[:, 1], return_index=True,
-                                  return_inverse=True)
-    points = kept[first]
-    inverse = inverse.ravel().astype(np.int64)
-    bounds = np.concatenate([[0], np.cumsum(sizes - 1)])
-    cycles = [inverse[bounds[i]:bounds[i + 1]] for i in range(len(sizes))]
-    shells, holes, owner, half_edges = [], [], {}, []
-    r = 0
-    for fi, nh in enumerate(n_holes.tolist()):
-        cycs = cycles[r:r + 1 + nh]
-        r += 1 + nh
-        edges = []
-        for ids in cycs:
-            lst = ids.tolist()
-            edges.extend(zip(lst, lst[1:] + lst[:1]))
-        for e in edges:
-            owner[e] = fi
-        shells.append(cycs[0])
-        holes.append(cycs[1:])
-        half_edges.append(edges)
+    cycles = face_cycles_compiled(coords, sizes, n_holes)
     reps = _interior_points(faces)
     xs, ys = shapely.get_x(reps), shapely.get_y(reps)
     # a handful of points: preparing the polygons would cost more than it saves
-    pa, pb = ring_polygon(ring_a), ring_polygon(ring_b)
+    pa, pb = shapely.polygons(lines_a), shapely.polygons(lines_b)
     return Arrangement(
-        points=points,
-        shells=shells,
-        holes=holes,
+        *cycles,
         area=shapely.area(faces),
         in_a=shapely.contains_xy(pa, xs, ys),
         in_b=shapely.contains_xy(pb, xs, ys),
-        owner=owner,
-        half_edges=half_edges,
     )

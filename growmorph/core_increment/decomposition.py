@@ -38,6 +38,7 @@ from ..arrangement import Arrangement, arrange
 from ..errors import InvalidOptionError, NoOverlapError, UnsupportedShapeError
 from ..geometry import as_ring
 from ..tolerance import TINY, scale_of, tol
+from ._decomposition_kernels import CHAIN_PARTS, chain_parts_compiled
 
 __all__ = ["GROW", "VANISH", "Decomposition", "Part", "decompose"]
 
@@ -181,7 +182,10 @@ def decompose_rings(a, b, core=None) -> Decomposition:
     arr = arrange(a, b)
     both = _overlap_faces(arr)
     core_face = _choose_core(arr, both, core)
-    cyc = _core_cycle(arr, core_face)
+    cyc, low = _core_cycle(arr, core_face)
+    parts = None if arr.repeated else _chain_parts(arr, core_face, cyc, low)
+    if parts is not None:  # the common case, in one compiled pass
+        return Decomposition(a, b, arr.points[cyc], parts, arr.area[both])
     kinds, comps = _parts_by_kind(arr, core_face)
     labels = _core_edge_labels(arr, cyc, comps)
     if labels[0] >= 0 and (labels == labels[0]).all():  # one shape inside the other
@@ -209,13 +213,44 @@ def _overlap_faces(arr: Arrangement):
 
 
 def _core_cycle(arr: Arrangement, core_face):
-    """The core's vertex ids, counter-clockwise from the lowest-x (then lowest-y) one."""
-    if len(arr.holes[core_face]):
+    """The core's vertex ids, counter-clockwise from the lowest-x (then lowest-y) one,
+    and where that one is in the core face's cycle."""
+    if arr.face_start[core_face + 1] - arr.face_start[core_face] > 1:
         raise UnsupportedShapeError("the core has a hole; this cannot happen for simple polygons")
-    cyc = arr.shells[core_face]
+    r = arr.face_start[core_face]
+    cyc = arr.ids[arr.ring_start[r]:arr.ring_start[r + 1]]
     pts = arr.points[cyc]
     low = int(np.lexsort((pts[:, 1], pts[:, 0]))[0])
-    return np.concatenate([cyc[low:], cyc[:low]])
+    return np.concatenate([cyc[low:], cyc[:low]]), low
+
+
+def _chain_parts(arr: Arrangement, core_face, cyc, low):
+    """The parts when every one meets the core along a chain, else None.
+
+    The parts, their chains and their order are those of the Python steps
+    (:func:`_parts_by_kind` to :func:`_contact_parts`), computed in one pass
+    (:mod:`._decomposition_kernels`, whose notes list the cases it leaves to
+    them). A part's area is summed over its faces as a set, as there.
+    """
+    status, kinds, starts, edges, c1_start, c1_ids, face_start, faces = chain_parts_compiled(
+        arr.ids, arr.ring_start, arr.face_start, arr.head, arr.twin_face, arr.in_a, arr.in_b,
+        core_face, low, len(arr.points))
+    if status != CHAIN_PARTS:
+        return None
+    core_twice = arr.points[np.concatenate([cyc, cyc])]  # a contact chain may pass the start
+    free = arr.points[c1_ids]
+    areas = arr.area.tolist()
+    starts, edges, kinds = starts.tolist(), edges.tolist(), kinds.tolist()
+    c1_start, face_start, faces = c1_start.tolist(), face_start.tolist(), faces.tolist()
+    parts = []
+    for i, p in enumerate(sorted(range(len(starts)), key=starts.__getitem__)):
+        start, length = starts[p], edges[p]
+        area = sum(areas[f] for f in frozenset(faces[face_start[p]:face_start[p + 1]]))
+        parts.append(Part(i, GROW if kinds[p] else VANISH,
+                          core_twice[start:start + length + 1].copy(),
+                          free[c1_start[p]:c1_start[p + 1]], (start, start + length), "chain",
+                          area))
+    return tuple(parts)
 
 
 def _parts_by_kind(arr: Arrangement, core_face):

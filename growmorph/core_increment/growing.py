@@ -31,6 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InvalidOptionError, check_choice
+from ._growth_kernels import level_walks_compiled
 
 __all__ = ["GROWING_METHODS", "GrowthPaths", "grow"]
 
@@ -92,60 +93,11 @@ def grow(method: str, c1, c0, closed: bool = False) -> GrowthPaths:
     check_choice("method", method, GROWING_METHODS)
 
 
-def _level_plan(n1: int, n0: int):
-    """Moving vertices of a part in C1 order: lists (side, C1 level, C0 level), and D1, D0.
-
-    On each side the C1 level ``d`` ends at the C0 level ``d + D0 - D1``: with
-    more C0 levels the level-1 vertex (the intersection vertex when C1 has
-    none) is repeated to reach the shallow ones, with fewer the shallow C1
-    vertices end at level 0, the intersection vertex. Plain lists: parts are
-    small and many, and numpy's per-call cost would dominate.
-    """
-    d1, d0 = (n1 + 1) // 2, (n0 + 1) // 2
-    if d0 >= d1:
-        lowest = min(1, d1)
-        e_side = list(range(1, d0 + 1))
-        d_side = [max(e - (d0 - d1), lowest) for e in e_side]
-    else:
-        d_side = list(range(1, d1 + 1))
-        e_side = [max(d - (d1 - d0), 0) for d in d_side]
-    half = len(d_side)
-    side = [0] * half + [1] * half
-    d = d_side + d_side[::-1]
-    e = e_side + e_side[::-1]
-    # The innermost pair is on both sides; it is one vertex with one end only
-    # when both C1 and C0 have a middle vertex.
-    if half and n1 % 2 == 1 and n0 % 2 == 1:
-        del side[half], d[half], e[half]
-    return (side, d, e), d1, d0
-
-
-def _level_table(c1, c0, d1: int, d0: int) -> np.ndarray:
-    """(2 (d0 + d1 + 1), 2): side 0's points at levels -d0..d1, then side 1's.
-
-    Level 0 is the side's intersection vertex, positive levels are on C1,
-    negative ones on C0.
-    """
-    n1, n0 = len(c1) - 2, len(c0) - 2
-    return np.concatenate([c0[d0:0:-1], c1[:d1 + 1],
-                           c0[n0 + 1 - d0:n0 + 1], c1[n1 + 1 - d1:][::-1]])
-
-
 def _level_walks(c1, c0, through_midpoints: bool) -> GrowthPaths:
-    (side, d, e), d1, d0 = _level_plan(len(c1) - 2, len(c0) - 2)
-    if not side:
-        return GrowthPaths(np.zeros((0, 2, 2)), np.zeros(0, np.int64))
-    table = _level_table(c1, c0, d1, d0)
-    width = d0 + d1 + 1
-    d, e = np.array(d), np.array(e)
-    counts = d + e + 1
-    q = np.arange(int(counts.max()))
-    level = np.minimum(q - e[:, None], d[:, None]) + d0  # walk from level -e up to d
-    walk = table[level + (np.array(side) * width)[:, None]]
-    if through_midpoints:
-        mid = 0.5 * (table[:width] + table[width:])
-        inner = (q > 0) & (q < (counts - 1)[:, None])
-        walk[inner] = mid[level[inner]]
+    """Perimeter or half-line paths (:mod:`._growth_kernels`: the plan of levels above)."""
+    walk, counts = level_walks_compiled(np.ascontiguousarray(c1, dtype=np.float64),
+                                        np.ascontiguousarray(c0, dtype=np.float64),
+                                        through_midpoints)
     return GrowthPaths(walk, counts)
 
 

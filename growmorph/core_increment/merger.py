@@ -29,6 +29,7 @@ import numpy as np
 
 from ..errors import check_choice
 from ..paths import VertexPaths
+from ._merge_kernels import part_times_compiled, stack_pieces_compiled
 from .decomposition import VANISH, Decomposition
 from .growing import GrowthPaths
 
@@ -45,54 +46,11 @@ def block_times(g: GrowthPaths, timing: str, vanish: bool, window):
     played path is knot ``count - 1 - q`` of the growing one, at time
     ``1 - t``; padding repeats the last knot (the C0 end).
     """
-    n, k = g.points.shape[:2]
-    q = np.arange(k)[None, :]
-    last = g.counts[:, None] - 1
-    idx = np.maximum(last - q, 0) if vanish else np.minimum(q, last)  # growing knot per slot
-    points = g.points[np.arange(n)[:, None], idx] if vanish else g.points
-    cum = None
-    if g.radii is not None:  # geodesic: the time is the radius
-        cum = g.radii
-    elif timing == "arc":
-        seg = np.sqrt((np.diff(g.points, axis=1) ** 2).sum(axis=2))  # padding adds zeros
-        cum = np.zeros((n, k))
-        np.cumsum(seg, axis=1, out=cum[:, 1:])
-    if cum is not None and n and cum[:, -1].max() > 0:
-        grown = np.take_along_axis(cum, idx, axis=1) / cum[:, -1].max()
-    else:  # steps, or arc timing of paths that do not move
-        steps = float(last.max()) if n else 0.0
-        grown = idx / steps if steps > 0 else idx.astype(np.float64)
-    times = 1.0 - grown if vanish else grown
+    radii = g.radii if g.radii is not None else np.zeros((0, 0))
     lo, hi = window
-    if (lo, hi) != (0.0, 1.0):
-        times = lo + (hi - lo) * times
+    times, points = part_times_compiled(g.points, g.counts, radii, g.radii is not None,
+                                        timing == "arc", vanish, float(lo), float(hi))
     return times, points, g.counts
-
-
-def _stack(pieces) -> VertexPaths:
-    """One VertexPaths from blocks and fixed points (ring order), padded once."""
-    m = sum(len(c) if c is not None else len(p) for _, p, c in pieces)
-    k = max([2] + [t.shape[1] for t, _, c in pieces if c is not None])
-    times = np.empty((m, k))
-    points = np.empty((m, k, 2))
-    counts = np.empty(m, np.int64)
-    r = 0
-    for t, p, c in pieces:
-        if c is None:  # fixed vertices: two equal knots
-            n = len(p)
-            times[r:r + n, 0] = 0.0
-            times[r:r + n, 1:] = 1.0
-            points[r:r + n] = p[:, None, :]
-            counts[r:r + n] = 2
-        else:
-            n, kk = t.shape
-            times[r:r + n, :kk] = t
-            times[r:r + n, kk:] = t[:, -1:]
-            points[r:r + n, :kk] = p
-            points[r:r + n, kk:] = p[:, -1:]
-            counts[r:r + n] = c
-        r += n
-    return VertexPaths(times, points, counts)
 
 
 def merge(dec: Decomposition, growth: dict, timing: str = "steps",
@@ -125,19 +83,27 @@ def merge(dec: Decomposition, growth: dict, timing: str = "steps",
     starts = {}
     for p in parts:
         a, b = p.span
-        covered[np.arange(a + 1, b) % n] = True
+        inside = b - a - 1  # a + 1 .. b - 1, around the ring
+        if inside >= n:
+            covered[:] = True
+        elif inside > 0:
+            lo = (a + 1) % n
+            covered[lo:lo + inside] = True
+            covered[:max(lo + inside - n, 0)] = True
         starts.setdefault(a % n, []).append(p)  # parts are in splice order already
     if covered.all():  # a cut part covers the ring; walk from the cut
         first = parts[0].span[0] % n
     else:
         first = int(np.flatnonzero(~covered)[0])
-    pieces = []  # (times, points, counts), or (None, fixed points, None)
-    fixed = []
+    fixed, fixed_start = [], [0]  # runs of fixed core vertices
+    pieces = []  # in ring order: (0, run, ...) or (1, block, n, K, ...), see stack_pieces
+    blocks = []
+    at = [0, 0]  # where the next block's points and radii start, flattened
 
     def flush():
-        if fixed:
-            pieces.append((None, core[fixed], None))
-            fixed.clear()
+        if len(fixed) > fixed_start[-1]:
+            pieces.append((0.0, len(fixed_start) - 1, 0, 0, 0, 0, 0, 0, 0))
+            fixed_start.append(len(fixed))
 
     i = first
     while True:
@@ -149,7 +115,13 @@ def merge(dec: Decomposition, growth: dict, timing: str = "steps",
                 fixed.pop()
             if len(g):
                 flush()
-                pieces.append(block_times(g, timing, p.kind == VANISH, windows[p.kind]))
+                rows, knots = g.points.shape[:2]
+                pieces.append((1.0, len(blocks), rows, knots, at[0],
+                               -1 if g.radii is None else at[1], p.kind == VANISH,
+                               *windows[p.kind]))
+                at[0] += rows * knots
+                at[1] += 0 if g.radii is None else rows * knots
+                blocks.append(g)
             if p.contact == "point" or (p.contact == "cut" and not g.closed):
                 fixed.append(i)  # the loop closes at the same vertex
             if p.contact in ("chain", "cut"):
@@ -160,4 +132,25 @@ def merge(dec: Decomposition, growth: dict, timing: str = "steps",
         if i == first:
             break
     flush()
-    return _stack(pieces)
+    return _stack(core, fixed, fixed_start, pieces, blocks, timing)
+
+
+def _stack(core, fixed, fixed_start, pieces, blocks, timing) -> VertexPaths:
+    """One VertexPaths from the pieces of the ring, padded once (:mod:`._merge_kernels`).
+
+    ``pieces`` are the rows of :func:`._merge_kernels.stack_pieces`'s table,
+    ``blocks`` the parts' GrowthPaths they number.
+    """
+    table = np.array(pieces, dtype=np.float64).reshape(-1, 9)
+    flat = [g.points.reshape(-1, 2) for g in blocks]
+    radii = [g.radii.ravel() for g in blocks if g.radii is not None]
+    k = max([2] + [g.points.shape[1] for g in blocks])
+    times, points, counts = stack_pieces_compiled(
+        np.ascontiguousarray(core, dtype=np.float64), np.array(fixed, dtype=np.int64),
+        np.array(fixed_start, dtype=np.int64), table,
+        np.concatenate(flat) if flat else np.zeros((0, 2)),
+        np.concatenate(radii) if radii else np.zeros(0),
+        np.concatenate([g.counts for g in blocks]).astype(np.int64) if blocks
+        else np.zeros(0, np.int64),
+        timing == "arc", k)
+    return VertexPaths(times, points, counts)
