@@ -27,6 +27,7 @@ A run of ``certificate`` takes about ten minutes on two busy cores.
 import argparse
 import fnmatch
 import json
+import os
 import re
 import resource
 import shutil
@@ -40,6 +41,8 @@ REPO = Path(__file__).resolve().parents[1]
 
 #: module name -> (file to mutate, tests that exercise it)
 MODULES = {
+    "certificate_kernels": ("growmorph/_certificate_kernels.py",
+                            ["tests/growmorph/test_certificate*.py"]),
     "compound": ("growmorph/core_increment/compound.py", ["tests/growmorph/test_compound.py"]),
     "certificate": ("growmorph/certificate.py", ["tests/growmorph/test_certificate.py",
                                                   "tests/growmorph/test_certificate_rings.py",
@@ -151,9 +154,11 @@ def score(name: str, children: int, show: bool, tests=None, memory_gb: float = 3
         cfg = work / "pyproject.toml"
         cfg.write_text(narrowed_config(cfg.read_text(), module, tests, timeout_multiplier))
         t0 = time.perf_counter()
+        # compiled kernels run as the plain Python mutmut mutates (growmorph/_jit.py)
+        env = dict(os.environ, NUMBA_DISABLE_JIT="1")
         subprocess.run(["mutmut", "run", "--max-children", str(children), *only], cwd=work,
                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False,
-                       preexec_fn=lambda: _limit_memory(memory_gb))
+                       preexec_fn=lambda: _limit_memory(memory_gb), env=env)
         seconds = time.perf_counter() - t0
         subprocess.run(["mutmut", "export-cicd-stats"], cwd=work, stdout=subprocess.DEVNULL,
                        stderr=subprocess.DEVNULL, check=False)

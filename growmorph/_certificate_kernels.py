@@ -167,8 +167,8 @@ def _proper(px, py, qx, qy, ax, ay, bx, by, eps):
     both sides of the other's line, by more than ``eps`` times its length)."""
     d1x, d1y = qx - px, qy - py
     d2x, d2y = bx - ax, by - ay
-    ea = eps * math.hypot(d1x, d1y)
-    eb = eps * math.hypot(d2x, d2y)
+    ea = eps * np.hypot(d1x, d1y)
+    eb = eps * np.hypot(d2x, d2y)
     o1 = cross(d1x, d1y, ax - px, ay - py)
     o2 = cross(d1x, d1y, bx - px, by - py)
     o3 = cross(d2x, d2y, px - ax, py - ay)
@@ -226,6 +226,114 @@ def _contacts(q0x, q0y, q1x, q1y, a0x, a0y, a1x, a1y, b0x, b0y, b1x, b1y, eps, s
 
 
 contacts = kernel(_contacts)
+
+
+def _starts_within(mine, start, strict):
+    """``[first, last)`` of the boxes whose left side (``start``, sorted) lies in the x
+    range of each of ``mine`` (sorted by left side too); strictly right of its
+    left side when ``strict``. Where the range starts only moves forward."""
+    count = len(start)
+    first = np.empty(len(mine), np.int64)
+    last = np.empty(len(mine), np.int64)
+    f = 0
+    for o in range(len(mine)):
+        x0 = mine[o, 0]
+        while f < count and (start[f] <= x0 if strict else start[f] < x0):
+            f += 1
+        q = f
+        while q < count and start[q] <= mine[o, 2]:
+            q += 1
+        first[o] = f
+        last[o] = q
+    return first, last
+
+
+starts_within = kernel(_starts_within)
+
+
+def _keep_meeting(mine, mine_idx, others_idx, ylo, yhi, first, last, out_mine, out_others, n):
+    """Write the pairs of ``[first, last)`` ranges whose y ranges meet from ``n`` on;
+    returns the new count. A pair is written anyway and kept by moving on, not
+    by a branch (about half are kept: a branch would be mispredicted half the
+    time)."""
+    for o in range(len(mine)):
+        y0, y1, me = mine[o, 1], mine[o, 3], mine_idx[o]
+        for q in range(first[o], last[o]):
+            out_mine[n] = me
+            out_others[n] = others_idx[q]
+            n += (ylo[q] <= y1) & (y0 <= yhi[q])
+    return n
+
+
+keep_meeting = kernel(_keep_meeting)
+
+
+def _box_pairs(abox, a_idx, bbox, b_idx):
+    """Pairs ``(i, j)`` of boxes ``abox[i]``, ``bbox[j]`` (rows xlo, ylo, xhi, yhi) that
+    meet, for ``i`` in ``a_idx`` and ``j`` in ``b_idx``; closed boxes, touching counts.
+
+    A sweep in x in two halves: the pairs whose b box starts within the a
+    box's x range, and those whose a box starts strictly within the b box's
+    (together the pairs that overlap in x, each once); then the y ranges.
+    Both lists are walked in order of their left sides, with copies in that
+    order, so that the scans read consecutive memory.
+    """
+    a_idx = a_idx[np.argsort(abox[a_idx, 0], kind="mergesort")]
+    b_idx = b_idx[np.argsort(bbox[b_idx, 0], kind="mergesort")]
+    a_sorted = abox[a_idx]
+    b_sorted = bbox[b_idx]
+    a_first, a_last = starts_within(a_sorted, b_sorted[:, 0].copy(), False)
+    b_first, b_last = starts_within(b_sorted, a_sorted[:, 0].copy(), True)
+    total = (a_last - a_first).sum() + (b_last - b_first).sum()
+    pa = np.empty(total, np.int64)
+    pb = np.empty(total, np.int64)
+    n = keep_meeting(a_sorted, a_idx, b_idx, b_sorted[:, 1].copy(), b_sorted[:, 3].copy(),
+                     a_first, a_last, pa, pb, 0)
+    n = keep_meeting(b_sorted, b_idx, a_idx, a_sorted[:, 1].copy(), a_sorted[:, 3].copy(),
+                     b_first, b_last, pb, pa, n)
+    return pa[:n], pb[:n]
+
+
+box_pairs = kernel(_box_pairs)
+
+
+def _pair_order(cv, ce, ct, m):
+    """The order of contacts by vertex, then edge, then time.
+
+    A counting sort by vertex (contacts per vertex are few), then each
+    vertex's run sorted by (edge, time): by insertion when short, else by
+    two stable sorts.
+    """
+    n = len(cv)
+    start = np.zeros(m + 1, np.int64)
+    for i in range(n):
+        start[cv[i] + 1] += 1
+    for v in range(m):
+        start[v + 1] += start[v]
+    fill = start[:-1].copy()
+    order = np.empty(n, np.int64)
+    for i in range(n):
+        order[fill[cv[i]]] = i
+        fill[cv[i]] += 1
+    for v in range(m):
+        lo, hi = start[v], start[v + 1]
+        if hi - lo <= 24:
+            for j in range(lo + 1, hi):
+                x = order[j]
+                h = j
+                while h > lo and (ce[order[h - 1]] > ce[x]
+                                  or (ce[order[h - 1]] == ce[x] and ct[order[h - 1]] > ct[x])):
+                    order[h] = order[h - 1]
+                    h -= 1
+                order[h] = x
+        else:
+            run = order[lo:hi]
+            run = run[np.argsort(ct[run], kind="mergesort")]
+            order[lo:hi] = run[np.argsort(ce[run], kind="mergesort")]
+    return order
+
+
+pair_order = kernel(_pair_order)
 
 
 def _crossing_candidates(times, xs, ys, counts, nxt, prv, eps, scale, slabs):
@@ -291,97 +399,76 @@ def _crossing_candidates(times, xs, ys, counts, nxt, prv, eps, scale, slabs):
         e_moves[i] = (ax0 != ax1) or (ay0 != ay1) or (bx0 != bx1) or (by0 != by1)
         # an edge of zero length (between stacked vertices) cannot be crossed properly
         e_real[i] = (ax0 != bx0) or (ay0 != by0) or (ax1 != bx1) or (ay1 != by1)
-    # broad phase: a sweep in x in two halves (the pairs whose edge box starts
-    # within the vertex box's x range, and those whose vertex box starts
-    # strictly within the edge box's), then the y ranges
-    v_order = np.argsort(vbox[:, 0], kind="mergesort")
-    e_order = np.argsort(ebox[:, 0], kind="mergesort")
-    v_start = vbox[v_order, 0]
-    e_start = ebox[e_order, 0]
+    # broad phase: nothing starts between two pieces that both rest, and an
+    # edge of zero length cannot be crossed properly
+    real = np.flatnonzero(e_real)
+    pv1, pe1 = box_pairs(vbox, np.flatnonzero(v_moves), ebox, real)
+    pv2, pe2 = box_pairs(vbox, np.flatnonzero(~v_moves), ebox, real[e_moves[real]])
+    pv = np.concatenate((pv1, pv2))
+    pe = np.concatenate((pe1, pe2))
     cap = 1024
     ct = np.empty(cap)
     cv = np.empty(cap, np.int64)
     ce = np.empty(cap, np.int64)
     nc = 0
     roots = np.empty(2)
-    for half in range(2):
-        outer = nv if half == 0 else ne
-        for o in range(outer):
-            if half == 0:
-                iv = o
-                first = np.searchsorted(e_start, vbox[iv, 0], side="left")
-                last = np.searchsorted(e_start, vbox[iv, 2], side="right")
-            else:
-                ie = o
-                first = np.searchsorted(v_start, ebox[ie, 0], side="right")  # strictly after
-                last = np.searchsorted(v_start, ebox[ie, 2], side="right")
-            for p in range(first, last):
-                if half == 0:
-                    ie = e_order[p]
-                else:
-                    iv = v_order[p]
-                if not e_real[ie] or not (v_moves[iv] or e_moves[ie]):
-                    continue  # nothing starts between two pieces that both rest
-                if not (ebox[ie, 1] <= vbox[iv, 3] and vbox[iv, 1] <= ebox[ie, 3]):
-                    continue
-                v = vo[iv]
-                e = eo[ie]
-                if v == e or v == nxt[e]:
-                    continue
-                lo = max(v0[iv], e0[ie])
-                hi = min(v1[iv], e1[ie])
-                if not hi > lo:
-                    continue
-                # everything is linear on [lo, hi]: interpolate within the pieces
-                hv = v1[iv] - v0[iv]
-                he = e1[ie] - e0[ie]
-                fv0, fv1 = (lo - v0[iv]) / hv, (hi - v0[iv]) / hv
-                fe0, fe1 = (lo - e0[ie]) / he, (hi - e0[ie]) / he
-                px0, py0, px1, py1 = vp[iv, 0], vp[iv, 1], vp[iv, 2], vp[iv, 3]
-                dqx, dqy = px1 - px0, py1 - py0
-                q0x, q0y = px0 + fv0 * dqx, py0 + fv0 * dqy
-                q1x, q1y = px0 + fv1 * dqx, py0 + fv1 * dqy
-                ax0, ay0, ax1, ay1 = ep[ie, 0], ep[ie, 1], ep[ie, 2], ep[ie, 3]
-                bx0, by0, bx1, by1 = ep[ie, 4], ep[ie, 5], ep[ie, 6], ep[ie, 7]
-                dax, day, dbx, dby = ax1 - ax0, ay1 - ay0, bx1 - bx0, by1 - by0
-                a0x, a0y = ax0 + fe0 * dax, ay0 + fe0 * day
-                a1x, a1y = ax0 + fe1 * dax, ay0 + fe1 * day
-                b0x, b0y = bx0 + fe0 * dbx, by0 + fe0 * dby
-                b1x, b1y = bx0 + fe1 * dbx, by0 + fe1 * dby
-                # A vertex stacked on an end of the edge for the whole piece
-                # (equal to the bit at both ends, all three linear: equal
-                # throughout) sits on the edge's end, never inside it: no
-                # crossing starts there, and such pairs are most of the
-                # candidates of growth morphs. Rounding keeps the pair.
-                if ((q0x == a0x and q0y == a0y and q1x == a1x and q1y == a1y)
-                        or (q0x == b0x and q0y == b0y and q1x == b1x and q1y == b1y)):
-                    continue
-                nr = contacts(q0x, q0y, q1x, q1y, a0x, a0y, a1x, a1y,
-                              b0x, b0y, b1x, b1y, eps, scale, roots)
-                for j in range(nr):
-                    r = roots[j]
-                    # a root at the end of a piece is the root at the start
-                    # of the next pieces, looked at anyway (nothing starts at 1)
-                    if not (r < 1.0 or hi >= 1.0):
-                        continue
-                    if nc == cap:
-                        cap *= 2
-                        ct2 = np.empty(cap)
-                        cv2 = np.empty(cap, np.int64)
-                        ce2 = np.empty(cap, np.int64)
-                        ct2[:nc] = ct[:nc]
-                        cv2[:nc] = cv[:nc]
-                        ce2[:nc] = ce[:nc]
-                        ct, cv, ce = ct2, cv2, ce2
-                    ct[nc] = lo + r * (hi - lo)
-                    cv[nc] = v
-                    ce[nc] = e
-                    nc += 1
-    ct, cv, ce = ct[:nc], cv[:nc], ce[:nc]
+    for p in range(len(pv)):
+        iv, ie = pv[p], pe[p]
+        v = vo[iv]
+        e = eo[ie]
+        if v == e or v == nxt[e]:
+            continue
+        lo = max(v0[iv], e0[ie])
+        hi = min(v1[iv], e1[ie])
+        if not hi > lo:
+            continue
+        # everything is linear on [lo, hi]: interpolate within the pieces
+        hv = v1[iv] - v0[iv]
+        he = e1[ie] - e0[ie]
+        fv0, fv1 = (lo - v0[iv]) / hv, (hi - v0[iv]) / hv
+        fe0, fe1 = (lo - e0[ie]) / he, (hi - e0[ie]) / he
+        px0, py0, px1, py1 = vp[iv, 0], vp[iv, 1], vp[iv, 2], vp[iv, 3]
+        dqx, dqy = px1 - px0, py1 - py0
+        q0x, q0y = px0 + fv0 * dqx, py0 + fv0 * dqy
+        q1x, q1y = px0 + fv1 * dqx, py0 + fv1 * dqy
+        ax0, ay0, ax1, ay1 = ep[ie, 0], ep[ie, 1], ep[ie, 2], ep[ie, 3]
+        bx0, by0, bx1, by1 = ep[ie, 4], ep[ie, 5], ep[ie, 6], ep[ie, 7]
+        dax, day, dbx, dby = ax1 - ax0, ay1 - ay0, bx1 - bx0, by1 - by0
+        a0x, a0y = ax0 + fe0 * dax, ay0 + fe0 * day
+        a1x, a1y = ax0 + fe1 * dax, ay0 + fe1 * day
+        b0x, b0y = bx0 + fe0 * dbx, by0 + fe0 * dby
+        b1x, b1y = bx0 + fe1 * dbx, by0 + fe1 * dby
+        # A vertex stacked on an end of the edge for the whole piece
+        # (equal to the bit at both ends, all three linear: equal
+        # throughout) sits on the edge's end, never inside it: no
+        # crossing starts there, and such pairs are most of the
+        # candidates of growth morphs. Rounding keeps the pair.
+        if ((q0x == a0x and q0y == a0y and q1x == a1x and q1y == a1y)
+                or (q0x == b0x and q0y == b0y and q1x == b1x and q1y == b1y)):
+            continue
+        nr = contacts(q0x, q0y, q1x, q1y, a0x, a0y, a1x, a1y,
+                      b0x, b0y, b1x, b1y, eps, scale, roots)
+        for j in range(nr):
+            r = roots[j]
+            # a root at the end of a piece is the root at the start
+            # of the next pieces, looked at anyway (nothing starts at 1)
+            if not (r < 1.0 or hi >= 1.0):
+                continue
+            if nc == cap:
+                cap *= 2
+                ct2 = np.empty(cap)
+                cv2 = np.empty(cap, np.int64)
+                ce2 = np.empty(cap, np.int64)
+                ct2[:nc] = ct[:nc]
+                cv2[:nc] = cv[:nc]
+                ce2[:nc] = ce[:nc]
+                ct, cv, ce = ct2, cv2, ce2
+            ct[nc] = lo + r * (hi - lo)
+            cv[nc] = v
+            ce[nc] = e
+            nc += 1
     # by pair, then time: the same contact seen by two pieces or as a double root once
-    order = np.argsort(ct, kind="mergesort")
-    key = cv[order] * m + ce[order]
-    order = order[np.argsort(key, kind="mergesort")]
+    order = pair_order(cv[:nc], ce[:nc], ct[:nc], m)
     ct, cv, ce = ct[order], cv[order], ce[order]
     keep = np.ones(nc, np.bool_)
     for i in range(1, nc):

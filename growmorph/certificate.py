@@ -37,16 +37,18 @@ does not count, and the sampled frames drop it. Once open it must be
 simple and clear of the others; a crossing it already has when it opens is
 seen by the sampled frames, not by the exact search.
 
-Where the time goes (line profiles, default morphs of the dev corpus, 200-550
-vertices): the exact search some two thirds (20 000-50 000 box pairs and
+Where the time goes (default morphs of the dev corpus, 400-550 vertices,
+about 5-7 ms in all): the exact search 1-4 ms (20 000-50 000 box pairs and
 3 000-14 000 contact roots per morph, most of them vertices that meet an
 edge's end at a knot: stacked vertices parting, or born at one point, which
-are contacts but no crossings), the sampled frames most of the rest
-(evaluating 199 frames and GEOS's simplicity test of each, which takes
-the frames with their repeated vertices as they are), the endpoint test a
-few per cent. The narrow phase works on complex numbers ``x + iy`` (one
-numpy pass per operation where ``(n, 2)`` arrays take several), the knot
-search is laid out once per morph, and a contact seen by two pieces is
+are contacts but no crossings), GEOS's simplicity test of the 199 sampled
+frames 1-3 ms (building the rings a third of it), evaluating the frames and
+the endpoint test a few tenths. The search, the knot simplification, the
+endpoint trace and the collapse test are compiled loops
+(:mod:`growmorph._certificate_kernels`): as numpy calls over the box pairs,
+the gathers and temporaries cost several times the arithmetic (the array
+version took 4-19 ms for the search alone on the same morphs). The knot
+search is one binary search per query, and a contact seen by two pieces is
 tested once.
 
 Three ways to go further were measured and left: sampling GEOS only near

@@ -1,0 +1,241 @@
+"""The certificate's compiled loops, step by step: each against an oracle or a known answer."""
+
+import json
+import os
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import growmorph
+from growmorph import PathMorph, VertexPaths
+from growmorph._certificate_kernels import collapsed, crossing_candidates, simplify, traces
+from growmorph.certificate import _ring_neighbours, _traces, first_crossing_time
+from growmorph.tolerance import scale_of, tol
+
+from ..conftest import square, star
+
+
+def one_path(times, points):
+    return (np.asarray([times], float), np.asarray([points], float), np.array([len(times)]))
+
+
+# -- simplify ------------------------------------------------------------------------------
+
+
+def test_a_knot_on_a_straight_path_at_constant_speed_is_dropped():
+    t, x, y, c = simplify(*one_path([0, 0.5, 1], [[0, 0], [1, 1], [2, 2]]), 1.0)
+    assert c.tolist() == [2]
+    assert t.tolist() == [[0.0, 1.0]] and x.tolist() == [[0.0, 2.0]] and y.tolist() == [[0.0, 2.0]]
+
+
+@pytest.mark.parametrize("middle", [
+    [1.0, 1.2],        # a bend
+    [0.5, 0.5],        # straight on, but slower then faster
+])
+def test_a_knot_where_the_motion_changes_stays(middle):
+    t, x, y, c = simplify(*one_path([0, 0.5, 1], [[0, 0], middle, [2, 2]]), 1.0)
+    assert c.tolist() == [3]
+    assert x[0].tolist() == [0.0, middle[0], 2.0] and y[0].tolist() == [0.0, middle[1], 2.0]
+
+
+def test_knots_next_to_a_segment_of_no_duration_stay():
+    # a jump at t = 0.5: the velocities on either side are not compared
+    times, points = [0, 0.5, 0.5, 1], [[0, 0], [1, 0], [1, 0], [2, 0]]
+    t, x, y, c = simplify(*one_path(times, points), 1.0)
+    assert c.tolist() == [4] and t[0].tolist() == times
+
+
+def test_velocities_equal_to_the_tolerance_count_as_equal():
+    # the second segment is faster by 1e-9 * scale per unit time in x: dropped;
+    # by ten times that: kept
+    scale = 10.0
+    for extra, kept in ((0.5e-9 * scale, 2), (1e-8 * scale, 3)):
+        pts = [[0, 0], [0.5, 0], [1.0 + 0.5 * extra, 0]]
+        t, x, y, c = simplify(*one_path([0, 0.5, 1], pts), scale)
+        assert c.tolist() == [kept]
+
+
+def test_simplified_paths_are_padded_with_their_last_knot():
+    times = np.array([[0, 0.5, 1, 1], [0, 0.3, 0.6, 1]], float)
+    pts = np.zeros((2, 4, 2))
+    pts[0, :, 0] = [0, 1, 2, 2]  # straight: 2 knots, counts 3 with padding
+    pts[1, :, 0] = [0, 1, 0, 1]  # zigzag: all 4 stay
+    t, x, y, c = simplify(times, pts, np.array([3, 4]), 1.0)
+    assert c.tolist() == [2, 4]
+    assert t[0].tolist() == [0, 1, 1, 1] and x[0].tolist() == [0, 2, 2, 2]
+    assert x[1].tolist() == [0, 1, 0, 1]
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.lists(st.tuples(st.floats(0.01, 1.0), st.integers(-2, 2), st.integers(-2, 2)),
+                min_size=1, max_size=8),
+       st.lists(st.floats(0, 1), min_size=1, max_size=20))
+def test_simplified_paths_move_as_the_originals(steps, probes):
+    # paths of integer steps: many repeat a velocity, so knots are dropped
+    dt = np.array([s[0] for s in steps])
+    times = np.concatenate([[0.0], np.cumsum(dt) / dt.sum()])
+    times[-1] = 1.0
+    step = np.array([[s[1], s[2]] for s in steps], float) * dt[:, None] / dt.sum()
+    pts = np.concatenate([[[0.0, 0.0]], np.cumsum(step, axis=0)])
+    vp = VertexPaths(times[None], pts[None])
+    scale = scale_of(pts)
+    t, x, y, c = simplify(vp.times, vp.points, vp.counts, scale)
+    simple = VertexPaths(t, np.stack([x, y], axis=2), c)
+    np.testing.assert_allclose(simple.evaluate(probes), vp.evaluate(probes), atol=1e-9 * scale)
+    assert c[0] <= len(times)
+
+
+# -- the exact search --------------------------------------------------------------------------
+
+
+def candidates_of(m):
+    vp = m.paths
+    scale = scale_of(vp.points.reshape(-1, 2))
+    nxt, prv = _ring_neighbours(m.rings, len(vp))
+    t, x, y, c = simplify(vp.times, vp.points, vp.counts, scale)
+    return crossing_candidates(t, x, y, c, nxt, prv, tol.collinear * scale, scale, 4)
+
+
+def test_a_crossing_is_reported_with_its_vertex_edge_and_a_time_just_after():
+    sq = square(0, 0, 1)
+    end = sq.copy()
+    end[2] = [-1.0, 0.5]  # vertex 2 passes through edge 3 -> 0 at t = 1/2
+    vp = VertexPaths(np.tile([0.0, 1.0], (4, 1)), np.stack([sq, end], axis=1))
+    t, v, e, after = candidates_of(PathMorph(sq, end, vp, "linear"))
+    assert t.tolist() == pytest.approx([0.5], abs=1e-12)
+    assert v.tolist() == [2] and e.tolist() == [3]
+    assert 0.5 < after[0] <= 0.5 + 1e-6
+
+
+@pytest.mark.parametrize("start, end", [
+    ([1.0, 1.0], [1.0, 0.0]),   # comes down and touches the bottom edge at t = 1
+    ([0.5, 0.0], [1.5, 0.0]),   # slides along the bottom edge, touching it throughout
+])
+def test_touching_and_sliding_along_an_edge_are_no_crossings(start, end):
+    # the tip (vertex 4) of a notch cut into the top of a square
+    a = np.array([[0, 0], [2, 0], [2, 2], [1.2, 2], start, [0.8, 2], [0, 2]], float)
+    b = a.copy()
+    b[4] = end
+    m = PathMorph(a, b, VertexPaths(np.tile([0.0, 1.0], (7, 1)), np.stack([a, b], 1)), "linear")
+    assert len(candidates_of(m)[0]) == 0
+    assert first_crossing_time(m) is None
+
+
+def random_morph(rng, n=10, knots=4):
+    """A star morphing through ``knots - 2`` random inner poses, at random knot times per vertex."""
+    poses = [star(n // 2, 0.5, 1.0) + rng.normal(0, s, (n, 2)) for s in [0.05] + [0.25] * (knots - 1)]
+    times = np.sort(rng.uniform(0, 1, (n, knots)), axis=1)
+    times[:, 0], times[:, -1] = 0.0, 1.0
+    pts = np.stack(poses, axis=1)
+    return PathMorph(pts[:, 0], pts[:, -1], VertexPaths(times, pts), "linear")
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_the_first_crossing_of_many_knot_morphs_is_where_dense_sampling_finds_it(seed):
+    rng = np.random.default_rng(seed)
+    m = random_morph(rng)
+    t = first_crossing_time(m)
+    ts = np.linspace(0, 1, 4001)
+    hit = np.flatnonzero(growmorph.crossing_frames(m.frames(ts), inner_only=False))
+    if len(hit):
+        assert t is not None and t <= ts[hit[0]] + 1e-12
+    if t is not None:
+        # the outline is simple just before: nothing is missed earlier
+        before = ts[ts < t - 1e-6]
+        assert not growmorph.crossing_frames(m.frames(before), inner_only=False).any()
+
+
+def test_every_reported_candidate_crosses_just_after():
+    rng = np.random.default_rng(7)
+    for _ in range(10):
+        m = random_morph(rng, n=12, knots=3)
+        t, v, e, after = candidates_of(m)
+        for tt, vv, ee, aa in zip(t, v, e, after):
+            assert tt < aa <= min(tt + 1e-6, 1.0)
+            frame = m.frames([aa])[0]
+            n = len(frame)
+            edges = [((vv - 1) % n, vv), (vv, (vv + 1) % n)]
+            f = (ee + 1) % n
+            assert any(segments_cross(frame[p], frame[q], frame[ee], frame[f])
+                       for p, q in edges if not {p, q} & {ee, f})
+
+
+def segments_cross(p, q, a, b):
+    def side(u, w, z):
+        return np.sign((w[0] - u[0]) * (z[1] - u[1]) - (w[1] - u[1]) * (z[0] - u[0]))
+    return side(p, q, a) * side(p, q, b) < 0 and side(a, b, p) * side(a, b, q) < 0
+
+
+# -- traces and collapsed ------------------------------------------------------------------
+
+
+def test_traces_walks_the_ring_once_and_refuses_what_is_not_the_input():
+    sq = np.array(square(0, 0, 2), float)
+    ring = np.array([[0, 0], [1, 0], [2, 0], [2, 2], [1, 2], [0.5, 2], [0, 2], [0, 1]], float)
+    assert _traces(ring, sq)
+    assert _traces(np.roll(ring, 5, axis=0), sq)
+    missing = ring[[0, 1, 3, 4, 6]]          # the corner (2, 0) is not visited
+    assert not _traces(missing, sq)
+    back = ring.copy()
+    back[5] = [1.5, 2]                        # goes back along the top edge: a spike
+    assert not _traces(back, sq)
+    twice = np.vstack([ring, [[1, 0]]])       # back to the bottom edge after the last corner
+    assert not _traces(twice, sq)
+    no_start = ring + 0.5                     # the input's first vertex is nowhere
+    assert not _traces(no_start, sq)
+    assert not _traces(ring[:2], sq)          # fewer vertices than the input
+    assert not traces(ring, sq[:2], 1.0)      # an input of two vertices is no outline
+
+
+def test_traces_measures_the_distance_off_an_edge_against_the_tolerance():
+    sq = np.array(square(0, 0, 2), float)
+    for off, ok in ((0.5e-3, True), (2e-3, False)):
+        ring = np.array([[0, 0], [1, off], [2, 0], [2, 2], [0, 2]], float)
+        assert bool(traces(ring, sq, 1e-3)) is ok
+
+
+def test_collapsed_frames_have_every_vertex_at_the_first():
+    f = np.zeros((4, 5, 2))
+    f[1, 4] = [0, 1e-300]   # one vertex apart, the last
+    f[2, 2] = [1, 0]
+    f[3] += 7.0
+    assert collapsed(f).tolist() == [True, False, False, True]
+
+
+# -- the same answers as plain Python ----------------------------------------------------
+
+
+def test_the_kernels_give_the_same_answers_when_run_as_plain_python():
+    if "MUTANT_UNDER_TEST" in os.environ:  # mutmut's trampolines are Python the JIT cannot take
+        pytest.skip("under mutation testing the kernels run as plain Python only")
+    script = textwrap.dedent("""
+        import json, numpy as np, growmorph
+        from growmorph import PathMorph, VertexPaths
+        from growmorph.certificate import first_crossing_time
+        sq = np.array([[0, 0], [2, 0], [2, 2], [0, 2]], float)
+        through = sq.copy(); through[2] = [-2, 1]      # vertex 2 passes through edge 3-0
+        morphs = [growmorph.morph(sq, sq + 1, method="geodesic"),
+                  growmorph.morph(sq, [[0.5, -1], [1.5, 0.5], [0.5, 3], [-1, 0.5]]),
+                  PathMorph(sq, through, VertexPaths(np.tile([0.0, 1.0], (4, 1)),
+                                                     np.stack([sq, through], 1)), "linear")]
+        out = []
+        for m in morphs:
+            v = growmorph.validity(m)
+            out.append([first_crossing_time(m), v.certified, v.first_invalid_t, v.reason])
+        print(json.dumps(out))
+    """)
+    results = []
+    for disabled in ("0", "1"):
+        env = dict(os.environ, NUMBA_DISABLE_JIT=disabled)
+        run = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True,
+                             text=True, timeout=600)
+        assert run.returncode == 0, run.stderr
+        results.append(run.stdout)
+    assert results[0] == results[1]
+    answers = json.loads(results[0])
+    assert any(a[0] is None for a in answers) and any(a[0] is not None for a in answers)
