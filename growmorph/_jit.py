@@ -22,13 +22,58 @@ The settings, and why:
 ``NUMBA_DISABLE_JIT=1`` in the environment runs every kernel as the plain
 Python it is written in (slow, but traceable: mutation testing and
 debugging use it).
+
+The first run on a machine compiles every kernel it meets (about a minute
+for a whole morph and its exports on two cores); the command line and the
+editor say so once (:func:`announce_compiling`) rather than sit silent.
 """
 
-import numba
+import sys
 
-__all__ = ["kernel"]
+import numba
+from numba.core import event
+
+__all__ = ["announce_compiling", "kernel"]
+
+COMPILING = ("growmorph: compiling its fast loops for this machine; this happens once "
+             "and can take a minute")
 
 
 def kernel(fn):
     """``fn`` compiled with growmorph's settings (see the module notes)."""
     return numba.njit(cache=True, nogil=True, error_model="numpy")(fn)
+
+
+class _FirstCompile(event.Listener):
+    """Writes ``message`` to ``stream`` when the first compilation of this process starts."""
+
+    def __init__(self, stream, message):
+        self.stream, self.message, self.said = stream, message, False
+
+    def on_start(self, ev):
+        if not self.said:
+            self.said = True
+            print(self.message, file=self.stream, flush=True)
+
+    def on_end(self, ev):
+        pass
+
+
+_announcer = None
+
+
+def announce_compiling(stream=None, message: str = COMPILING):
+    """Say once per process, on ``stream`` (standard error by default), that kernels
+    are being compiled.
+
+    Kernels found in the cache load without compiling, so a warm machine
+    never sees the line. Calling again changes where and what it says, if it
+    has not spoken yet; it returns the one listener.
+    """
+    global _announcer
+    if _announcer is None:
+        _announcer = _FirstCompile(sys.stderr, message)
+        event.register("numba:compile", _announcer)
+    _announcer.stream = stream if stream is not None else sys.stderr
+    _announcer.message = message
+    return _announcer

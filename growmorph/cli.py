@@ -30,6 +30,7 @@ import numpy as np
 
 from . import __version__
 from . import options as opt
+from ._jit import announce_compiling
 from .api import morph
 from .errors import (
     GrowmorphError,
@@ -675,6 +676,7 @@ def _parser():
 def main(argv=None) -> int:
     ap = _parser()
     args = ap.parse_args(argv)
+    announce_compiling()  # a cold cache costs a minute once: say so rather than sit silent
     try:
         return args.func(args)
     except (GrowmorphError, OSError) as err:

@@ -32,6 +32,7 @@ from PySide6.QtWidgets import (
 )
 
 from growmorph import options as opt
+from growmorph._jit import announce_compiling
 from growmorph.errors import GrowmorphError, InvalidOptionError
 from growmorph.io.atomic import check_target, write_bytes
 
@@ -550,6 +551,7 @@ def main(argv=None) -> int:
     ap.add_argument("--time", type=_time, default=None, help="time to show, 0..1")
     ap.add_argument("--screenshot", help="render the window to this PNG and exit")
     args = ap.parse_args(argv)
+    announce_compiling()  # the first preview on a new machine compiles growmorph's loops
     app = QApplication.instance() or QApplication(sys.argv[:1])
     try:
         from growmorph.io.svg_in import parse_source, read_input

@@ -128,7 +128,8 @@ def test_touching_and_sliding_along_an_edge_are_no_crossings(start, end):
 
 def random_morph(rng, n=10, knots=4):
     """A star morphing through ``knots - 2`` random inner poses, at random knot times per vertex."""
-    poses = [star(n // 2, 0.5, 1.0) + rng.normal(0, s, (n, 2)) for s in [0.05] + [0.25] * (knots - 1)]
+    spread = [0.05] + [0.25] * (knots - 1)
+    poses = [star(n // 2, 0.5, 1.0) + rng.normal(0, s, (n, 2)) for s in spread]
     times = np.sort(rng.uniform(0, 1, (n, knots)), axis=1)
     times[:, 0], times[:, -1] = 0.0, 1.0
     pts = np.stack(poses, axis=1)
@@ -239,3 +240,119 @@ def test_the_kernels_give_the_same_answers_when_run_as_plain_python():
     assert results[0] == results[1]
     answers = json.loads(results[0])
     assert any(a[0] is None for a in answers) and any(a[0] is not None for a in answers)
+
+
+# -- cases the broad and narrow phases must not drop -------------------------------------------
+
+
+def linear_morph(start, end, knots=None):
+    """Vertex paths through ``knots`` (a list of (times, poses)) or straight start -> end."""
+    start, end = np.asarray(start, float), np.asarray(end, float)
+    if knots is None:
+        times = np.tile([0.0, 1.0], (len(start), 1))
+        pts = np.stack([start, end], axis=1)
+    else:
+        times, pts = knots
+    return PathMorph(start, end, VertexPaths(times, pts), "linear")
+
+
+NOTCH = np.array([[0, 0], [4, 0], [4, 4], [2.2, 4], [2, 1], [1.8, 4], [0, 4]], float)
+
+
+@pytest.mark.parametrize("moving, to", [
+    (0, [0.0, 3.0]),   # the edge's first end moves in y only, the other rests
+    (1, [4.0, 3.0]),   # its second end moves in y only, the first rests
+])
+def test_an_edge_sweeping_over_a_vertex_at_rest_is_found(moving, to):
+    # the bottom edge swings up through the notch's tip (2, 1), which rests:
+    # its line meets x = 2 at height 1.5 t
+    end = NOTCH.copy()
+    end[moving] = to
+    assert first_crossing_time(linear_morph(NOTCH, end)) == pytest.approx(2 / 3, abs=1e-12)
+
+
+def born_or_dying_edge(dying):
+    """The bottom edge grows from a point (or shrinks to one) while a vertex crosses it."""
+    ring = np.array([[0, 0], [0, 0], [4, 4], [0.45, 4], [0.25, 0.5], [0.05, 4], [0, 4]], float)
+    times = np.tile([0.0, 0.75, 1.0], (7, 1))
+    pts = np.repeat(ring[:, None], 3, axis=1)
+    if dying:  # vertex 1 goes back from (4, 0) to vertex 0; the tip crosses in the last piece
+        pts[1] = [[4, 0], [1, 0], [0, 0]]
+        pts[4] = [[0.25, 0.5], [0.25, 0.5], [0.25, -0.5]]
+    else:      # vertex 1 leaves vertex 0 for (4, 0); the tip crosses in the first piece
+        times[1] = times[4] = [0.0, 0.25, 1.0]
+        pts[1] = [[0, 0], [1, 0], [4, 0]]
+        pts[4] = [[0.25, 0.5], [0.25, -0.5], [0.25, -3.5]]
+    return PathMorph(pts[:, 0], pts[:, -1], VertexPaths(times, pts), "linear")
+
+
+@pytest.mark.parametrize("dying, when", [(False, 0.125), (True, 0.875)])
+def test_an_edge_of_no_length_at_one_end_of_its_piece_can_still_be_crossed(dying, when):
+    assert first_crossing_time(born_or_dying_edge(dying)) == pytest.approx(when, abs=1e-12)
+
+
+def test_a_crossing_shorter_than_the_look_after_step_is_found():
+    # the notch's tip pokes through the bottom edge for 1e-7 of time: the
+    # look after the first contact must fall before the second
+    a = np.array([[0, 0], [4, 0], [4, 1], [2.2, 1], [2, 0.5], [1.8, 1], [0, 1]], float)
+    t = [0.0, 0.5, 0.5 + 1e-7, 0.5 + 2e-7, 1.0]
+    times = np.tile(t, (7, 1))
+    pts = np.repeat(a[:, None], 5, axis=1)
+    pts[4, 2] = [2.0, -0.5]
+    m = PathMorph(a, a, VertexPaths(times, pts), "linear")
+    assert first_crossing_time(m) == pytest.approx(0.5 + 0.5e-7, abs=1e-13)
+
+
+def test_a_vertex_that_starts_on_an_edge_and_crosses_it_later_in_the_same_piece():
+    # vertex 3 starts on edge 0-1 (at its inside), while the edge turns down:
+    # cross(b - a, q - a) = 2 t (0.5 - 2.5 t) + ... vanishes at t = 0 and t = 0.2
+    start = np.array([[-1, 0], [1, 0], [1, 2], [0, 0], [-1, 2]], float)
+    end = np.array([[-1, 0], [1, -2], [1, 2], [-2.5, -0.5], [-1, 2]], float)
+    m = linear_morph(start, end)
+    assert first_crossing_time(m) == pytest.approx(0.2, abs=1e-12)
+    ts = np.linspace(0.0, 1.0, 1001)
+    hits = growmorph.crossing_frames(m.frames(ts), inner_only=False)
+    assert not hits[(ts > 0.001) & (ts < 0.199)].any() and hits[(ts > 0.201) & (ts < 0.25)].all()
+
+
+def test_thousands_of_contacts_are_all_kept():
+    # a circle turned inside out through its centre: every chord crosses every
+    # other, far more contacts than the search starts room for
+    n = 150
+    a = np.linspace(0, 2 * np.pi, n, endpoint=False)
+    start = np.column_stack([np.cos(a), np.sin(a)])
+    end = -start[::-1] * 0.5 + np.column_stack([np.zeros(n), np.linspace(0, 0.3, n)])
+    m = linear_morph(start, end)
+    t = first_crossing_time(m)
+    ts = np.linspace(0.0, 1.0, 2001)
+    hit = np.flatnonzero(growmorph.crossing_frames(m.frames(ts), inner_only=False))
+    assert len(hit) and t is not None
+    assert ts[hit[0]] - 1e-3 <= t <= ts[hit[0]] + 1e-12
+
+
+# -- more known answers of the small kernels ---------------------------------------------------
+
+
+def test_straight_knots_are_dropped_wherever_the_path_starts_in_time_and_space():
+    t, x, y, c = simplify(*one_path([0.2, 0.5, 0.8], [[1, 1], [2, 2], [3, 3]]), 1.0)
+    assert c.tolist() == [2] and t[0].tolist() == [0.2, 0.8] and x[0].tolist() == [1.0, 3.0]
+
+
+def test_traces_takes_any_outline_start_and_slanted_edges():
+    quad = np.array([[3, 1], [5, 2], [4, 4], [1, 3]], float)   # no two vertices share x or y
+    ring = np.array([[3, 1], [4, 1.5], [5, 2], [4, 4], [2.5, 3.5], [1, 3], [2, 2]], float)
+    assert _traces(ring, quad)
+    assert _traces(quad, quad)                                # no extra vertex at all
+    tri = quad[:3]
+    assert _traces(np.array([[3, 1], [5, 2], [4.5, 3], [4, 4]], float), tri)
+    beyond = np.array([[3, 1], [6, 2.5], [5, 2], [4, 4], [1, 3]], float)  # past the corner
+    assert not _traces(beyond, quad)
+
+
+def test_a_frame_is_collapsed_only_when_every_vertex_is_the_first():
+    f = np.zeros((3, 4, 2))
+    f[0, 0] = [1, 0]   # the first vertex apart, in x: the rest agree among themselves
+    f[1, 0] = [0, 1]   # ... in y
+    f[2, 1] = [0, 1]   # only the second vertex apart
+    assert collapsed(f).tolist() == [False, False, False]
+
