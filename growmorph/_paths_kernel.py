@@ -25,7 +25,13 @@ The numbers are those of the numpy code these loops replaced, bit for bit
   ``x dt - y 0`` and ``x 0 + y dt``, which differ from ``x dt`` and
   ``y dt`` in the sign of a zero, and where a velocity is infinite or NaN
   (the other coordinate turns NaN too). :func:`planar_frames` keeps that
-  arithmetic; :func:`spatial_frames` is per coordinate, for any D.
+  arithmetic; :func:`spatial_frames` is per coordinate, for any D. Each
+  product is rounded on its own, as numpy's baseline loop does, so the
+  bits are the same on every machine. numpy's SIMD loop (x86 from AVX2 on)
+  fuses ``x dt - y 0`` into one rounding: where ``x dt`` underflows to
+  ``-0`` and ``y 0`` is ``-0`` it gives ``-0`` where this gives ``+0``,
+  a difference that ``+ x0`` keeps where ``x0`` is ``-0``: the one case
+  where the old numbers depended on the machine.
 
 A knot has passed at a frame when the frame's time is at or after it.
 Knot times do not decrease along a path; a path whose times do (or hold a

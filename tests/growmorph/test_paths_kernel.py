@@ -7,6 +7,15 @@ point, velocity), the number of knots passed per frame by
 numbers. The loop must give its bits (NaN where it gives NaN, whatever the
 NaN's sign), for 2D and other dimensions, with segments of no duration,
 padding, stacked vertices, signed zeros and non-finite values.
+
+One exception, in 2D only, where numpy's own bits depend on the machine:
+its SIMD complex product fuses ``x dt - y 0`` into one rounding (FMA, on
+x86 from AVX2 on), its baseline loop rounds ``x dt`` first, as the loop
+does. The two differ only when ``x dt`` underflows to ``-0`` while ``y 0``
+is ``-0`` (fused ``-0``, rounded ``+0``), and that survives ``+ x0`` only
+where ``x0`` is ``-0``: the sign of a zero x. There the loop must give the
+rounded product's bits (:func:`assert_slot_table_bits`); everywhere else
+the complex oracle's, whichever loop numpy picked.
 """
 
 import numpy as np
@@ -17,8 +26,8 @@ from hypothesis import strategies as st
 from growmorph import VertexPaths
 
 
-def slot_table_positions(vp, ts):
-    """``(T, M, D)`` linear positions at the sorted ``ts``, as the numpy slot table gave them."""
+def slot_table(vp, ts):
+    """The slot table read at the sorted ``ts``: ``P0``, ``V`` (T, M, D) and ``t - T0`` (T, M)."""
     m, k = vp.times.shape
     d = vp.dim
     first = np.searchsorted(ts, vp.times, side="left")  # (M, K): frame each knot counts from
@@ -34,15 +43,34 @@ def slot_table_positions(vp, ts):
     p0 = np.concatenate([vp.points[:, :1], vp.points], axis=1)
     v = np.concatenate([np.zeros((m, 1, d)), vel], axis=1)
     rows = np.arange(m)[None, :]
-    dt = ts[:, None] - t0[rows, passed]
+    return p0[rows, passed], v[rows, passed], ts[:, None] - t0[rows, passed]
+
+
+def slot_table_positions(vp, ts):
+    """``(T, M, D)`` linear positions at the sorted ``ts``, as the numpy slot table gave them."""
+    p0, v, dt = slot_table(vp, ts)
     with np.errstate(invalid="ignore", over="ignore"):
-        if d == 2:
+        if vp.dim == 2:
             pc = np.ascontiguousarray(p0).view(np.complex128)[..., 0]
             vc = np.ascontiguousarray(v).view(np.complex128)[..., 0]
-            out = vc[rows, passed] * dt
-            out += pc[rows, passed]
-            return out.view(np.float64).reshape(len(ts), m, 2)
-        return p0[rows, passed] + v[rows, passed] * dt[..., None]
+            out = vc * dt
+            out += pc
+            return out.view(np.float64).reshape(p0.shape)
+        return p0 + v * dt[..., None]
+
+
+def rounded_complex_positions(vp, ts):
+    """2D slot-table positions with each product of ``v (dt + 0j)`` rounded on its own.
+
+    ``(x dt - y 0) + x0`` and ``(x 0 + y dt) + y0``: numpy's complex
+    product in its baseline loop, with no fused multiply-add.
+    """
+    p0, v, dt = slot_table(vp, ts)
+    out = np.empty_like(p0)
+    with np.errstate(invalid="ignore", over="ignore", under="ignore"):
+        out[..., 0] = (v[..., 0] * dt - v[..., 1] * 0.0) + p0[..., 0]
+        out[..., 1] = (v[..., 0] * 0.0 + v[..., 1] * dt) + p0[..., 1]
+    return out
 
 
 def assert_same_bits(got, want):
@@ -51,6 +79,25 @@ def assert_same_bits(got, want):
     nan = np.isnan(want)
     np.testing.assert_array_equal(np.isnan(got), nan)
     np.testing.assert_array_equal(got[~nan].view(np.int64), want[~nan].view(np.int64))
+
+
+def assert_slot_table_bits(got, vp, ts):
+    """``got`` has the slot table's bits at ``ts``, a fused x product's zero aside (module notes).
+
+    Where numpy's complex product (fused or not on this machine) and the
+    rounded one differ, the difference must be the sign of a zero x, and
+    ``got`` must have the rounded product's bits there.
+    """
+    want = slot_table_positions(vp, ts)
+    if vp.dim == 2:
+        rounded = rounded_complex_positions(vp, ts)
+        np.testing.assert_array_equal(np.isnan(rounded), np.isnan(want))
+        fused = ~np.isnan(want) & (want.view(np.int64) != rounded.view(np.int64))
+        assert not fused[..., 1].any()
+        assert (want[fused] == 0).all() and np.signbit(want[fused]).all()
+        assert not np.signbit(rounded[fused]).any()
+        want = np.where(fused, rounded, want)
+    assert_same_bits(got, want)
 
 
 def padded_paths(rng, m, k, d, zero_durations=False):
@@ -79,7 +126,7 @@ def test_the_loop_gives_the_slot_tables_bits(seed, d):
                       zero_durations=seed % 2 == 0)
     for n in (1, 21, 500):
         ts = frame_times(rng, vp, n)
-        assert_same_bits(vp.evaluate(ts), slot_table_positions(vp, ts))
+        assert_slot_table_bits(vp.evaluate(ts), vp, ts)
 
 
 @pytest.mark.parametrize("d", [2, 3])
@@ -92,7 +139,7 @@ def test_the_slot_tables_bits_on_a_morph_with_stacked_vertices(d):
     vp = VertexPaths(base.times[rep], base.points[rep], base.counts[rep])
     ts = frame_times(rng, vp, 1000)
     out = vp.evaluate(ts)
-    assert_same_bits(out, slot_table_positions(vp, ts))
+    assert_slot_table_bits(out, vp, ts)
     np.testing.assert_array_equal(out[:, 0::3], out[:, 1::3])
     np.testing.assert_array_equal(out[:, 0::3], out[:, 2::3])
     still = VertexPaths(np.tile([0.0, 0.3, 1.0], (4, 1)),
@@ -125,9 +172,18 @@ def paths_and_frames(draw):
 @settings(max_examples=300, deadline=None)
 @given(paths_and_frames())
 def test_any_paths_give_the_slot_tables_bits_and_each_frame_its_own(case):
+    """The slot table's bits, but for the sign of a zero x where numpy fused ``x dt - y 0``.
+
+    Tiny knot times (hypothesis finds 1e-235, 5e-324) make ``x dt``
+    underflow; numpy's FMA loop then keeps the exact product's sign and
+    its baseline loop does not, so that one zero is the machine's, not the
+    contract's: there the loop must give the rounded product's bits
+    (:func:`assert_slot_table_bits`, pinned by
+    ``test_2d_rounds_x_dt_before_subtracting_y_0_where_it_underflows``).
+    """
     vp, ts = case
     out = vp.evaluate(ts)
-    assert_same_bits(out, slot_table_positions(vp, ts))
+    assert_slot_table_bits(out, vp, ts)
     # a frame does not depend on the frames asked for with it (the loop carries
     # each vertex's motion from frame to frame)
     for i in range(0, len(ts), 7):
@@ -142,6 +198,21 @@ def test_2d_keeps_the_complex_products_signed_zeros():
     got = vp.evaluate([0.0])[0, 0]
     assert got.tolist() == [0.0, 0.0] and np.signbit(got).tolist() == [False, True]
     assert np.signbit(VertexPaths(vp.times, vp.points[..., [0, 1, 0]]).evaluate([0.0])[0, 0]).all()
+
+
+@pytest.mark.parametrize("t", [1.3903870278863481e-235, 5e-324])
+def test_2d_rounds_x_dt_before_subtracting_y_0_where_it_underflows(t):
+    # found by hypothesis: from x0 = -0 with V = (-8.9e-308, -4), x dt
+    # underflows to -0 and y 0 is -0. Each product rounded (numpy's baseline
+    # loop, and the loop on every machine), x = (-0 - -0) + -0 = +0; numpy's
+    # fused loop (FMA) keeps the exact product's sign: (-0) + -0 = -0. Per
+    # coordinate (3D) x0 + x dt is -0 + -0 = -0.
+    vp = VertexPaths([[0.0, 0.25]], [[[-0.0, 1.0], [-2.2250738585072014e-308, 0.0]]])
+    got = vp.evaluate([0.0, t, 0.25])
+    assert got[1, 0, 0] == 0 and not np.signbit(got[1, 0, 0]) and got[1, 0, 1] == 1.0
+    assert_slot_table_bits(got, vp, np.array([0.0, t, 0.25]))
+    spatial = VertexPaths(vp.times, vp.points[..., [0, 1, 0]]).evaluate([t])[0, 0]
+    assert np.signbit(spatial).tolist() == [True, False, True]
 
 
 def test_an_infinite_velocity_spoils_both_coordinates_in_2d_only():
@@ -165,7 +236,7 @@ def test_nan_and_infinite_frames(d):
     vp = padded_paths(rng, 12, 5, d)
     ts = np.array([-np.inf, 0.3, np.inf, np.nan, np.nan])
     got = vp.evaluate(ts)
-    assert_same_bits(got, slot_table_positions(vp, ts))
+    assert_slot_table_bits(got, vp, ts)
     assert np.isnan(got[[0, 2, 3, 4]]).all() and np.isfinite(got[1]).all()
 
 
@@ -180,7 +251,7 @@ def test_knot_times_out_of_order_are_counted_one_by_one(d):
     times[1, 2] = np.nan
     vp = VertexPaths(times, vp0.points)  # every knot counts: no padding
     ts = np.sort(np.concatenate([frame_times(rng, vp, 50), [np.nan]]))
-    assert_same_bits(vp.evaluate(ts), slot_table_positions(vp, ts))
+    assert_slot_table_bits(vp.evaluate(ts), vp, ts)
 
 
 @pytest.mark.parametrize("d", [2, 3])
