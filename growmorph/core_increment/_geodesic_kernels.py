@@ -21,10 +21,14 @@ verdict changes unless a direction lies a billionth of a radian off a
 wedge's side to within rounding.
 
 Layout: points and directions are ``(n, 2)`` float64 arrays; the region is
-passed as its edges ``ea -> eb`` with their boxes ``elo, ehi`` and the
-interior wedge ``(wedge_out, wedge_in)`` at each edge's start vertex (each
-boundary vertex starts one edge). A wedge is given as its two sides; an end
-without a wedge has ``has_w`` False and its arrays are ignored.
+passed as one table ``edges`` ``(n, 12)``, a row per edge ``a -> b``: ``a``,
+``b``, the edge's box (low, high corner) and the interior wedge (out, in)
+at its start vertex (each boundary vertex starts one edge); columns
+``EDGE_A, EDGE_B, EDGE_LO, EDGE_HI, EDGE_OUT, EDGE_IN`` (x, then y). One
+table, not six arrays: every array a compiled call takes costs two atomic
+reference counts, which were a third of the time of a visibility test. A
+wedge is given as its two sides; an end without a wedge has ``has_w`` False
+and its sides are ignored.
 
 Functions are written plain and compiled at import by
 :func:`growmorph._jit.kernel` (``NUMBA_DISABLE_JIT=1`` runs them as Python).
@@ -37,17 +41,25 @@ import numpy as np
 from .._jit import kernel
 from ..tolerance import TINY
 
-__all__ = ["bent_feet_compiled", "chain_roots_compiled", "corner_search_compiled",
-           "in_wedge_compiled", "node_graph_compiled", "padded_paths_compiled",
-           "relax_dense_compiled", "shared_knots_compiled", "straight_feet_compiled",
-           "visible_segments_compiled"]
+__all__ = ["EDGE_A", "EDGE_B", "EDGE_HI", "EDGE_IN", "EDGE_LO", "EDGE_OUT",
+           "bent_feet_compiled", "chain_roots_compiled", "corner_search_compiled",
+           "in_wedge_compiled", "lex_order_compiled", "node_graph_compiled",
+           "padded_paths_compiled", "relax_dense_compiled", "shared_knots_compiled",
+           "stable_order_compiled", "straight_feet_compiled", "visible_segments_compiled",
+           "wedge_by_angles_compiled"]
 
 _TWO_PI = 2.0 * np.pi
+#: Columns of the ``edges`` table (x; y is the next one).
+EDGE_A, EDGE_B, EDGE_LO, EDGE_HI, EDGE_OUT, EDGE_IN = 0, 2, 4, 6, 8, 10
 #: Angular slack of the wedge test (radians), as in ``_Region._in_wedge``.
 _WEDGE_TOL = 1e-9
+#: Sine of the angle beyond which :func:`in_wedge` decides by signs.
+_FAR = 1e-6
+#: Products of squared lengths inside this range are normal numbers.
+_NORMAL_LO, _NORMAL_HI = 1e-280, 1e280
 
 
-def in_wedge(dx, dy, ox, oy, ix, iy):
+def wedge_by_angles(dx, dy, ox, oy, ix, iy):
     """Whether direction ``d`` lies in the closed wedge swept CCW from ``o`` to ``i``.
 
     ``_Region._in_wedge`` for one direction: a zero-width wedge (a spike of the
@@ -63,15 +75,54 @@ def in_wedge(dx, dy, ox, oy, ix, iy):
     return ang <= span + _WEDGE_TOL
 
 
+wedge_by_angles_compiled = kernel(wedge_by_angles)
+
+
+def in_wedge(dx, dy, ox, oy, ix, iy):
+    """:func:`wedge_by_angles`' verdict, by cross products where that is certain.
+
+    Three ``atan2`` calls cost some 80 ns; most directions are far from the
+    wedge's sides, and there the verdict follows from signs alone. Where
+    ``d`` and ``i`` are each more than ``_FAR`` radians (sine) off ``o``'s
+    line and off each other, angles measured from ``o`` compare as: ``d``
+    before ``i`` iff ``d`` is in the upper half-plane of ``o`` and ``i`` in
+    the lower, or both in one and ``i`` is CCW of ``d``. That margin is three
+    orders above the angle test's slack and twelve above its rounding, so
+    both give the same verdict. A half-plane (``i`` within half that margin
+    of ``-o``, the wedge of a point on an edge) is decided by ``d``'s side of
+    ``o`` alone where ``d`` is that far off ``o``'s line. Anywhere closer (or
+    with lengths whose squares leave the normal range) the angles decide.
+    """
+    oo = ox * ox + oy * oy
+    dd = dx * dx + dy * dy
+    ii = ix * ix + iy * iy
+    od, oi, di = oo * dd, oo * ii, dd * ii
+    if od > _NORMAL_LO and oi > _NORMAL_LO and di > _NORMAL_LO and od < _NORMAL_HI \
+            and oi < _NORMAL_HI and di < _NORMAL_HI:
+        cd = ox * dy - oy * dx  # d's side of o
+        ci = ox * iy - oy * ix  # i's side of o
+        cdi = dx * iy - dy * ix  # i's side of d
+        far2 = _FAR * _FAR
+        if cd * cd > far2 * od:
+            if ci * ci > far2 * oi and cdi * cdi > far2 * di:
+                if (cd > 0) != (ci > 0):
+                    return cd > 0
+                return cdi > 0
+            if ox * ix + oy * iy < 0 and 4.0 * ci * ci < far2 * oi:
+                # a half-plane (i within half the margin of -o): d's side of o decides
+                return cd > 0
+    return wedge_by_angles_compiled(dx, dy, ox, oy, ix, iy)
+
+
 in_wedge_compiled = kernel(in_wedge)
 
 
-def covers_point(mx, my, ea, eb, eps_len):
+def covers_point(mx, my, edges, eps_len):
     """Whether point ``m`` is inside the region (even-odd) or within ``eps_len`` of its boundary."""
     crossings = 0
     near = np.inf
-    for k in range(len(ea)):
-        ax, ay, bx, by = ea[k, 0], ea[k, 1], eb[k, 0], eb[k, 1]
+    for k in range(len(edges)):
+        ax, ay, bx, by = edges[k, 0], edges[k, 1], edges[k, 2], edges[k, 3]
         if (ay <= my) != (by <= my):
             xi = ax + (my - ay) * (bx - ax) / (by - ay)
             if mx < xi:
@@ -94,7 +145,7 @@ def covers_point(mx, my, ea, eb, eps_len):
 covers_point_compiled = kernel(covers_point)
 
 
-def segment_clear(px, py, qx, qy, ea, eb, elo, ehi, wedge_out, wedge_in, eps_len, eps_area):
+def segment_clear(px, py, qx, qy, edges, eps_len, eps_area):
     """Whether segment ``p -> q`` crosses no region edge properly and passes through
     no boundary vertex to the outside (the ends' wedges are the caller's).
 
@@ -108,10 +159,11 @@ def segment_clear(px, py, qx, qy, ea, eb, elo, ehi, wedge_out, wedge_in, eps_len
     dd = dx * dx + dy * dy
     if dd < TINY:
         dd = TINY
-    for k in range(len(ea)):
-        if not (lox <= ehi[k, 0] and elo[k, 0] <= hix and loy <= ehi[k, 1] and elo[k, 1] <= hiy):
+    for k in range(len(edges)):
+        if not (lox <= edges[k, 6] and edges[k, 4] <= hix and loy <= edges[k, 7]
+                and edges[k, 5] <= hiy):
             continue
-        ax, ay, bx, by = ea[k, 0], ea[k, 1], eb[k, 0], eb[k, 1]
+        ax, ay, bx, by = edges[k, 0], edges[k, 1], edges[k, 2], edges[k, 3]
         ex, ey = bx - ax, by - ay
         o1 = dx * (ay - py) - dy * (ax - px)
         o2 = dx * (by - py) - dy * (bx - px)
@@ -124,8 +176,7 @@ def segment_clear(px, py, qx, qy, ea, eb, elo, ehi, wedge_out, wedge_in, eps_len
         if abs(o1) <= eps_area:
             s = ((ax - px) * dx + (ay - py) * dy) / dd
             if s > 1e-9 and s < 1 - 1e-9:
-                wox, woy = wedge_out[k, 0], wedge_out[k, 1]
-                wix, wiy = wedge_in[k, 0], wedge_in[k, 1]
+                wox, woy, wix, wiy = edges[k, 8], edges[k, 9], edges[k, 10], edges[k, 11]
                 if not (in_wedge_compiled(dx, dy, wox, woy, wix, wiy)
                         and in_wedge_compiled(-dx, -dy, wox, woy, wix, wiy)):
                     return False
@@ -135,10 +186,10 @@ def segment_clear(px, py, qx, qy, ea, eb, elo, ehi, wedge_out, wedge_in, eps_len
 segment_clear_compiled = kernel(segment_clear)
 
 
-def segment_visible(px, py, qx, qy, has_wp, wpo, wpi, has_wq, wqo, wqi,
-                    ea, eb, elo, ehi, wedge_out, wedge_in, eps_len, eps_area):
+def segment_visible(px, py, qx, qy, has_wp, wpox, wpoy, wpix, wpiy,
+                    has_wq, wqox, wqoy, wqix, wqiy, edges, eps_len, eps_area):
     """Whether segment ``p -> q`` lies in the closed region (``_Region.visible``
-    for one segment; ``wpo, wpi``: the wedge's sides at ``p`` as (x, y) pairs).
+    for one segment; ``wpo, wpi``: the wedge's sides at ``p``, ``wqo, wqi`` at ``q``).
 
     A segment of rounding size (at most ``eps_len``) is visible wherever it
     is. Otherwise it must leave each end with a known wedge into that wedge,
@@ -146,34 +197,37 @@ def segment_visible(px, py, qx, qy, has_wp, wpo, wpi, has_wq, wqo, wqi,
     midpoint covered.
     """
     dx, dy = qx - px, qy - py
-    if np.hypot(dx, dy) <= eps_len:
+    # hypot >= the larger coordinate: only a segment within eps_len on both needs it
+    if abs(dx) <= eps_len and abs(dy) <= eps_len and np.hypot(dx, dy) <= eps_len:
         return True
-    if has_wp and not in_wedge_compiled(dx, dy, wpo[0], wpo[1], wpi[0], wpi[1]):
+    if has_wp and not in_wedge_compiled(dx, dy, wpox, wpoy, wpix, wpiy):
         return False
-    if has_wq and not in_wedge_compiled(-dx, -dy, wqo[0], wqo[1], wqi[0], wqi[1]):
+    if has_wq and not in_wedge_compiled(-dx, -dy, wqox, wqoy, wqix, wqiy):
         return False
-    if not segment_clear_compiled(px, py, qx, qy, ea, eb, elo, ehi, wedge_out, wedge_in,
-                                  eps_len, eps_area):
+    if not segment_clear_compiled(px, py, qx, qy, edges, eps_len, eps_area):
         return False
     if has_wp and has_wq:
         return True
-    return covers_point_compiled(0.5 * (px + qx), 0.5 * (py + qy), ea, eb, eps_len)
+    return covers_point_compiled(0.5 * (px + qx), 0.5 * (py + qy), edges, eps_len)
 
 
 segment_visible_compiled = kernel(segment_visible)
 
 
-def visible_segments(p, q, has_wp, wp_out, wp_in, has_wq, wq_out, wq_in,
-                     ea, eb, elo, ehi, wedge_out, wedge_in, eps_len, eps_area):
+def visible_segments(p, q, has_wp, wp_out, wp_in, has_wq, wq_out, wq_in, edges, eps_len,
+                     eps_area):
     """:func:`segment_visible` of every segment ``p[i] -> q[i]``: an ``(n,)`` bool array."""
     n = len(p)
     ok = np.empty(n, np.bool_)
     for i in range(n):
-        ok[i] = segment_visible_compiled(
-            p[i, 0], p[i, 1], q[i, 0], q[i, 1],
-            has_wp, wp_out[i] if has_wp else p[i], wp_in[i] if has_wp else p[i],
-            has_wq, wq_out[i] if has_wq else q[i], wq_in[i] if has_wq else q[i],
-            ea, eb, elo, ehi, wedge_out, wedge_in, eps_len, eps_area)
+        po0 = po1 = pi0 = pi1 = qo0 = qo1 = qi0 = qi1 = 0.0  # no wedge: not read
+        if has_wp:
+            po0, po1, pi0, pi1 = wp_out[i, 0], wp_out[i, 1], wp_in[i, 0], wp_in[i, 1]
+        if has_wq:
+            qo0, qo1, qi0, qi1 = wq_out[i, 0], wq_out[i, 1], wq_in[i, 0], wq_in[i, 1]
+        ok[i] = segment_visible_compiled(p[i, 0], p[i, 1], q[i, 0], q[i, 1],
+                                         has_wp, po0, po1, pi0, pi1, has_wq, qo0, qo1, qi0, qi1,
+                                         edges, eps_len, eps_area)
     return ok
 
 
@@ -181,7 +235,7 @@ visible_segments_compiled = kernel(visible_segments)
 
 
 def straight_feet(x, has_wx, wx_out, wx_in, a, b, agrees, vertex_out, vertex_in, sigma,
-                  ea, eb, elo, ehi, wedge_out, wedge_in, eps_len, eps_area):
+                  edges, eps_len, eps_area):
     """Straight distance from each ``x`` to its nearest visible point of C0 (``_Source.direct``).
 
     C0's edges are ``a[j] -> b[j]``; ``sigma`` the arc length at its
@@ -201,8 +255,7 @@ def straight_feet(x, has_wx, wx_out, wx_in, a, b, agrees, vertex_out, vertex_in,
     foot = np.zeros((n, 2))
     sig = np.zeros(n)
     fx, fy = np.empty(k), np.empty(k)
-    ss, dj = np.empty(k), np.empty(k)
-    wo, wi = np.empty(2), np.empty(2)
+    ss, dj, d2 = np.empty(k), np.empty(k), np.empty(k)
     flip = 1.0 if agrees else -1.0
     for i in range(n):
         x0, x1 = x[i, 0], x[i, 1]
@@ -223,10 +276,27 @@ def straight_feet(x, has_wx, wx_out, wx_in, a, b, agrees, vertex_out, vertex_in,
             if s >= 1 - 1e-12:
                 px, py = bx, by
             fx[j], fy[j], ss[j] = px, py, s
-            dj[j] = np.hypot(px - x0, py - x1)
-        first = 0
-        for j in range(1, k):
-            if dj[j] < dj[first]:
+            dx, dy = px - x0, py - x1
+            d2[j] = dx * dx + dy * dy
+        # the nearest foot, the lowest edge among equal hypots: where the squares
+        # are normal numbers, a foot whose square exceeds the least by 1e-12 is
+        # surely farther (hypot and the square are each within 2 ulps), so only
+        # the others need hypot now; the rest get it if the first is not seen
+        m2 = np.inf
+        lazy = True
+        for j in range(k):
+            if not d2[j] >= 0.0:  # NaN: no shortcut
+                lazy = False
+            m2 = min(m2, d2[j])
+        lazy = lazy and m2 > _NORMAL_LO and m2 < _NORMAL_HI
+        window = m2 * (1.0 + 1e-12)
+        first = -1
+        for j in range(k):
+            if lazy and d2[j] > window:
+                dj[j] = np.nan  # not yet computed
+                continue
+            dj[j] = np.hypot(fx[j] - x0, fy[j] - x1)
+            if first < 0 or dj[j] < dj[first]:
                 first = j
         order = np.empty(0, np.int64)
         for pos in range(k):
@@ -234,23 +304,28 @@ def straight_feet(x, has_wx, wx_out, wx_in, a, b, agrees, vertex_out, vertex_in,
                 j = first
             else:
                 if pos == 1:
+                    for t in range(k):
+                        if dj[t] != dj[t]:
+                            dj[t] = np.hypot(fx[t] - x0, fy[t] - x1)
                     order = np.argsort(dj, kind="mergesort")
                 j = order[pos]
             s = ss[j]
             at_a, at_b = s <= 1e-12, s >= 1 - 1e-12
             if at_b:
-                wo[0], wo[1] = vertex_out[j + 1, 0], vertex_out[j + 1, 1]
-                wi[0], wi[1] = vertex_in[j + 1, 0], vertex_in[j + 1, 1]
+                wo0, wo1 = vertex_out[j + 1, 0], vertex_out[j + 1, 1]
+                wi0, wi1 = vertex_in[j + 1, 0], vertex_in[j + 1, 1]
             elif at_a:
-                wo[0], wo[1] = vertex_out[j, 0], vertex_out[j, 1]
-                wi[0], wi[1] = vertex_in[j, 0], vertex_in[j, 1]
+                wo0, wo1 = vertex_out[j, 0], vertex_out[j, 1]
+                wi0, wi1 = vertex_in[j, 0], vertex_in[j, 1]
             else:  # the edge's inner half-plane
-                wo[0], wo[1] = flip * (b[j, 0] - a[j, 0]), flip * (b[j, 1] - a[j, 1])
-                wi[0], wi[1] = -wo[0], -wo[1]
-            if segment_visible_compiled(
-                    x0, x1, fx[j], fy[j], has_wx, wx_out[i] if has_wx else wo,
-                    wx_in[i] if has_wx else wi, True, wo, wi,
-                    ea, eb, elo, ehi, wedge_out, wedge_in, eps_len, eps_area):
+                wo0, wo1 = flip * (b[j, 0] - a[j, 0]), flip * (b[j, 1] - a[j, 1])
+                wi0, wi1 = -wo0, -wo1
+            if has_wx:
+                xo0, xo1, xi0, xi1 = wx_out[i, 0], wx_out[i, 1], wx_in[i, 0], wx_in[i, 1]
+            else:
+                xo0, xo1, xi0, xi1 = wo0, wo1, wi0, wi1
+            if segment_visible_compiled(x0, x1, fx[j], fy[j], has_wx, xo0, xo1, xi0, xi1,
+                                        True, wo0, wo1, wi0, wi1, edges, eps_len, eps_area):
                 dist[i] = dj[j]
                 foot[i, 0], foot[i, 1] = fx[j], fy[j]
                 if at_a:
@@ -267,8 +342,7 @@ straight_feet_compiled = kernel(straight_feet)
 
 
 def bent_feet(x, has_wx, wx_out, wx_in, dist, foot, sig, node_pts, node_dist, node_out, node_in,
-              node_foot, node_sigma, root, cut, ea, eb, elo, ehi, wedge_out, wedge_in,
-              eps_len, eps_area):
+              node_foot, node_sigma, root, cut, edges, eps_len, eps_area):
     """Shortest paths bent at a reflex node where they beat the straight ones (``_Field.query``).
 
     A path via node ``u`` is ``|x - u| + node_dist[u]`` long; the nodes that
@@ -284,24 +358,38 @@ def bent_feet(x, has_wx, wx_out, wx_in, dist, foot, sig, node_pts, node_dist, no
     dist, foot, sig = dist.copy(), foot.copy(), sig.copy()
     via = np.full(n, -1, np.int64)
     lb = np.empty(r)
+    tried = np.full(r, -1, np.int64)  # the point that tried node j last
     for i in range(n):
         x0, x1 = x[i, 0], x[i, 1]
         limit = dist[i] - cut
         m = 0
         for j in range(r):
-            lb[j] = np.hypot(x0 - node_pts[j, 0], x1 - node_pts[j, 1]) + node_dist[j]
+            ex, ey = x0 - node_pts[j, 0], x1 - node_pts[j, 1]
+            e2 = ex * ex + ey * ey
+            # a node whose bound surely reaches the limit needs no hypot: where e2
+            # is a normal number its square root is within 3 ulps of hypot
+            if e2 > _NORMAL_LO and e2 < _NORMAL_HI and (
+                    np.sqrt(e2) * (1.0 - 1e-14) + node_dist[j] >= limit):
+                lb[j] = np.inf  # no candidate: its bound is never read
+                continue
+            lb[j] = np.hypot(ex, ey) + node_dist[j]
             if lb[j] < limit:
                 m += 1
-        if m == 0:
-            continue
-        order = np.argsort(lb, kind="mergesort")
-        for pos in range(m):
-            j = order[pos]
+        for _ in range(m):
+            # the next candidate in a stable sort by bound: the lowest untried one,
+            # the lowest node among equals (a search per step: the first is mostly seen)
+            j = -1
+            for k in range(r):
+                if tried[k] != i and lb[k] < limit and (j < 0 or lb[k] < lb[j]):
+                    j = k
+            tried[j] = i
+            xo0 = xo1 = xi0 = xi1 = 0.0  # no wedge at x: not read
+            if has_wx:
+                xo0, xo1, xi0, xi1 = wx_out[i, 0], wx_out[i, 1], wx_in[i, 0], wx_in[i, 1]
             if segment_visible_compiled(
-                    x0, x1, node_pts[j, 0], node_pts[j, 1], has_wx,
-                    wx_out[i] if has_wx else node_out[j], wx_in[i] if has_wx else node_in[j],
-                    True, node_out[j], node_in[j],
-                    ea, eb, elo, ehi, wedge_out, wedge_in, eps_len, eps_area):
+                    x0, x1, node_pts[j, 0], node_pts[j, 1], has_wx, xo0, xo1, xi0, xi1,
+                    True, node_out[j, 0], node_out[j, 1], node_in[j, 0], node_in[j, 1],
+                    edges, eps_len, eps_area):
                 dist[i] = lb[j]
                 via[i] = j
                 f = root[j]
@@ -363,7 +451,7 @@ def chain_roots(pred):
 chain_roots_compiled = kernel(chain_roots)
 
 
-def node_graph(pts, node_out, node_in, ea, eb, elo, ehi, wedge_out, wedge_in, eps_len, eps_area):
+def node_graph(pts, node_out, node_in, edges, eps_len, eps_area):
     """The visibility graph of the reflex nodes: ``w[i, j]`` their distance where they
     see each other (each end leaves into its wedge), ``+inf`` elsewhere."""
     r = len(pts)
@@ -371,9 +459,9 @@ def node_graph(pts, node_out, node_in, ea, eb, elo, ehi, wedge_out, wedge_in, ep
     for i in range(r):
         for j in range(i + 1, r):
             if segment_visible_compiled(pts[i, 0], pts[i, 1], pts[j, 0], pts[j, 1],
-                                        True, node_out[i], node_in[i], True, node_out[j],
-                                        node_in[j], ea, eb, elo, ehi, wedge_out, wedge_in,
-                                        eps_len, eps_area):
+                                        True, node_out[i, 0], node_out[i, 1], node_in[i, 0],
+                                        node_in[i, 1], True, node_out[j, 0], node_out[j, 1],
+                                        node_in[j, 0], node_in[j, 1], edges, eps_len, eps_area):
                 h = np.hypot(pts[i, 0] - pts[j, 0], pts[i, 1] - pts[j, 1])
                 w[i, j] = h
                 w[j, i] = h
@@ -383,12 +471,88 @@ def node_graph(pts, node_out, node_in, ea, eb, elo, ehi, wedge_out, wedge_in, ep
 node_graph_compiled = kernel(node_graph)
 
 
-def _stable_order(values):
-    """Indices that sort ``values`` stably (equal values keep their order)."""
-    return np.argsort(values, kind="mergesort")
+def lex_order(k0, k1, k2):
+    """Indices that sort entries stably by ``k0``, then ``k1``, then ``k2``:
+    ``np.lexsort((k2, k1, k0))``, each key in numpy's order (ascending, NaN last).
+
+    A bottom-up merge sort over runs of 16 sorted by insertion, written out
+    here: numba's own mergesort (``np.argsort(kind="mergesort")``) took
+    five microseconds for 200 values, and the knot sharing sorts five times
+    per part. Entries move only past ones strictly after them, so equal
+    entries keep their order.
+    """
+    n = len(k0)
+    idx = np.arange(n)
+    buf = np.empty(n, np.int64)
+    run = 16
+    for lo in range(0, n, run):
+        for t in range(lo + 1, min(lo + run, n)):
+            k = idx[t]
+            s = t
+            while s > lo:
+                j = idx[s - 1]
+                # entry k before entry j, key by key (NaN after numbers, equal to NaN)
+                if k0[k] < k0[j] or (k0[j] != k0[j] and k0[k] == k0[k]):
+                    pass
+                elif k0[j] < k0[k] or (k0[k] != k0[k] and k0[j] == k0[j]):
+                    break
+                elif k1[k] < k1[j] or (k1[j] != k1[j] and k1[k] == k1[k]):
+                    pass
+                elif k1[j] < k1[k] or (k1[k] != k1[k] and k1[j] == k1[j]):
+                    break
+                elif not (k2[k] < k2[j] or (k2[j] != k2[j] and k2[k] == k2[k])):
+                    break
+                idx[s] = j
+                s -= 1
+            idx[s] = k
+    width = run
+    while width < n:
+        for lo in range(0, n, 2 * width):
+            mid, hi = min(lo + width, n), min(lo + 2 * width, n)
+            i, j, t = lo, mid, lo
+            while i < mid and j < hi:
+                a, b = idx[i], idx[j]
+                # take b first only if it sorts strictly before a
+                if k0[b] < k0[a] or (k0[a] != k0[a] and k0[b] == k0[b]):
+                    first = True
+                elif k0[a] < k0[b] or (k0[b] != k0[b] and k0[a] == k0[a]):
+                    first = False
+                elif k1[b] < k1[a] or (k1[a] != k1[a] and k1[b] == k1[b]):
+                    first = True
+                elif k1[a] < k1[b] or (k1[b] != k1[b] and k1[a] == k1[a]):
+                    first = False
+                else:
+                    first = k2[b] < k2[a] or (k2[a] != k2[a] and k2[b] == k2[b])
+                if first:
+                    buf[t] = b
+                    j += 1
+                else:
+                    buf[t] = a
+                    i += 1
+                t += 1
+            while i < mid:
+                buf[t] = idx[i]
+                i += 1
+                t += 1
+            while j < hi:
+                buf[t] = idx[j]
+                j += 1
+                t += 1
+        idx, buf = buf, idx
+        width *= 2
+    return idx
 
 
-stable_order_compiled = kernel(_stable_order)
+lex_order_compiled = kernel(lex_order)
+
+
+def stable_order(values):
+    """Indices that sort ``values`` stably (equal values keep their order, NaN last):
+    ``np.argsort(values, kind="stable")`` by :func:`lex_order`."""
+    return lex_order_compiled(values, values, values)
+
+
+stable_order_compiled = kernel(stable_order)
 
 
 def shared_knots(pts, rad, owner, length, ang, q):
@@ -431,9 +595,7 @@ def shared_knots(pts, rad, owner, length, ang, q):
         keys[s, 1] = np.int64(np.rint(offset / q))
         keys[s, 2] = np.int64(np.rint(origin / q))
     # motions numbered in key order (a lexsort as three stable passes)
-    o = stable_order_compiled(keys[:, 2])
-    o = o[stable_order_compiled(keys[o, 1])]
-    o = o[stable_order_compiled(keys[o, 0])]
+    o = lex_order_compiled(keys[:, 0].copy(), keys[:, 1].copy(), keys[:, 2].copy())
     group = np.empty(m, np.int64)
     size = np.zeros(m, np.int64)
     g = 0
@@ -551,7 +713,7 @@ padded_paths_compiled = kernel(padded_paths)
 def corner_search(a, d, wo, wi, want, searching, eps, rounds, closed, gap_sigma, total,
                   c0_a, c0_b, agrees, c0_out, c0_in, c0_sigma,
                   node_pts, node_dist, node_out, node_in, node_foot, node_sigma, root, cut,
-                  ea, eb, elo, ehi, wedge_out, wedge_in, eps_len, eps_area):
+                  edges, eps_len, eps_area):
     """The point of each C1 gap ``a -> a + d`` where the feet pass over C0 arc length
     ``want`` (``_insert_c0_vertices``' four-way search).
 
@@ -584,12 +746,11 @@ def corner_search(a, d, wo, wi, want, searching, eps, rounds, closed, gap_sigma,
                 x[p, 0], x[p, 1] = a[c, 0] + mid[p] * d[c, 0], a[c, 1] + mid[p] * d[c, 1]
             dist, foot, sig = straight_feet_compiled(
                 x, True, xo, xi, c0_a, c0_b, agrees, c0_out, c0_in, c0_sigma,
-                ea, eb, elo, ehi, wedge_out, wedge_in, eps_len, eps_area)
+                edges, eps_len, eps_area)
             if len(node_pts):
                 dist, via, foot, sig = bent_feet_compiled(
                     x, True, xo, xi, dist, foot, sig, node_pts, node_dist, node_out, node_in,
-                    node_foot, node_sigma, root, cut, ea, eb, elo, ehi, wedge_out, wedge_in,
-                    eps_len, eps_area)
+                    node_foot, node_sigma, root, cut, edges, eps_len, eps_area)
             hit, below = -1, 0
             for p in range(3):
                 s = sig[p]

@@ -45,8 +45,16 @@ arithmetic as the array code they replaced, bit for bit): the interior wedges
 at the segment's ends, orientation tests against the edges of P whose boxes
 meet the segment, and the wedges at boundary vertices it passes through. Only
 bent paths that could be shorter than the straight one are tested, shortest
-first. The straight feet, the bent paths, the C0-corner search, the node graph
-and the knot sharing run there too; numpy keeps the set-up and the paths.
+first.
+
+A part grows in two compiled calls (:mod:`._geodesic_part`): one from its
+chains to its flat paths, one for the knot sharing and the padding, with
+numpy's ``arctan2`` between them (the motions' keys). The array code below
+(``_Region``, ``_Source``, ``_Field`` and the functions around them, run by
+``_geodesic_arrays``) is what those calls do, step by step and bit for bit:
+it grows the parts the compiled calls leave to it (a region with two equal
+vertices) and is the tests' oracle for them; scipy's Dijkstra serves node
+graphs beyond ``_DENSE_NODES``.
 """
 
 import bisect
@@ -66,6 +74,18 @@ from ._geodesic_kernels import (
     shared_knots_compiled,
     straight_feet_compiled,
     visible_segments_compiled,
+)
+from ._geodesic_part import (
+    DEGENERATE,
+    LARGE_GRAPH,
+    NODE_GRAPH,
+    NODE_SOURCE,
+    UNSURE_ORIENTATION,
+    grow_part_compiled,
+    part_graph_compiled,
+    part_paths_compiled,
+    shared_padded_compiled,
+    vertex_order_compiled,
 )
 from .growing import GrowthPaths
 
@@ -128,7 +148,7 @@ class _Region:
         self.wedge_out, self.wedge_in = d_out, d_in
         self._keys = self._order = None
         # the region as the compiled visibility tests take it
-        self.kernel_args = (self.ea, self.eb, self.elo, self.ehi, self.wedge_out, self.wedge_in,
+        self.kernel_args = (np.hstack([self.ea, self.eb, self.elo, self.ehi, d_out, d_in]),
                             float(self.eps_len), float(self.eps_area))
 
     def locate(self, query) -> np.ndarray:
@@ -377,8 +397,40 @@ def geodesic(c1, c0, closed: bool = False, spacing: float | None = None,
     >>> float(g.radii.max())
     1.0
     """
-    c1 = np.asarray(c1, np.float64)
-    c0 = np.asarray(c0, np.float64)
+    c1, c0 = _points(c1), _points(c0)
+    given = np.nan if spacing is None else float(spacing)
+    setting = (bool(closed), given, DEFAULT_SPACING, float(density))
+    rounds = (_BISECTIONS + 1) // 2
+    none = np.zeros((0, 2))
+    status, flat, v, n_first, chain = grow_part_compiled(c1, c0, *setting, _DENSE_NODES, rounds,
+                                                         none, 0, none)
+    if status == UNSURE_ORIENTATION:  # a ring of rounding size: numpy's sign decides
+        rings, chain = _rings_and_chain(c1, c0, closed)
+        status, flat, v, n_first, chain = grow_part_compiled(
+            c1, c0, *setting, _DENSE_NODES, rounds, _points(np.concatenate(rings)),
+            len(rings[0]), _points(chain))
+    if status == DEGENERATE:
+        rings = [v[:n_first], v[n_first:]] if closed else [v]
+        return _geodesic_arrays(rings, chain, c0, closed, spacing, density)
+    if status == LARGE_GRAPH:
+        state = part_graph_compiled(v, vertex_order_compiled(v)[0], n_first, c0, chain,
+                                    *setting)
+        dist, pred = _shortest(state[NODE_SOURCE], state[NODE_GRAPH])
+        flat = part_paths_compiled(state, dist, np.asarray(pred, np.int64), rounds)
+    pts, rad, owner, n, length, u, scale = flat
+    if n == 0:
+        return _pad(pts, rad, owner, 0, closed)
+    # the steps' directions by numpy's arctan2, as the motions' keys always had
+    # them (the compiled loops' atan2 may differ in the last bit)
+    out_p, out_r, counts = shared_padded_compiled(pts, rad, owner, length,
+                                                  np.arctan2(u[:, 1], u[:, 0]),
+                                                  1e-9 * float(scale), n)
+    return GrowthPaths(out_p, counts, radii=out_r, closed=closed)
+
+
+def _rings_and_chain(c1, c0, closed):
+    """The part's rings (interior on their left) and the chain its moving vertices
+    are sampled from."""
     if closed:
         same_cut = not np.array_equal(c1[1], c1[-2]) or len(c1) < 4
         outer = c1[:-1] if same_cut else c1[1:-2]
@@ -386,9 +438,15 @@ def geodesic(c1, c0, closed: bool = False, spacing: float | None = None,
         rings = [outer, core[::-1]]  # interior on the left: outer CCW, core as a hole
         if _area(outer) < 0:
             rings = [outer[::-1], core]
-    else:
-        ring = np.concatenate([c1, c0[-2:0:-1]])
-        rings = [ring if _area(ring) >= 0 else ring[::-1]]
+        return rings, np.concatenate([outer, outer[:1]])
+    ring = np.concatenate([c1, c0[-2:0:-1]])
+    return [ring if _area(ring) >= 0 else ring[::-1]], c1
+
+
+def _geodesic_arrays(rings, chain, c0, closed, spacing, density) -> GrowthPaths:
+    """:func:`geodesic` by the array code: for a region with two equal vertices, where
+    numpy's exact lookup answers in an order the compiled loops cannot repeat; the
+    tests' oracle for the compiled part (:mod:`._geodesic_part`)."""
     scale = scale_of(*rings)
     spacing = DEFAULT_SPACING * scale / density if spacing is None else float(spacing)
     region = _Region(rings, scale)
@@ -400,10 +458,6 @@ def geodesic(c1, c0, closed: bool = False, spacing: float | None = None,
     # reflex vertices of C0 are nodes too (at distance 0): a point that sees
     # C0 only through such a corner (a reflex end of C0) bends there
     nodes = region.reflex()
-    if closed:
-        chain = np.concatenate([outer, outer[:1]])
-    else:
-        chain = c1
     dense = _densify(chain, spacing)
     moving = dense[:-1] if closed else dense[1:-1]
     agrees = _chain_agrees(region, dense)

@@ -463,3 +463,124 @@ def test_corner_search_finds_the_corner_of_a_bent_c0():
     _, _, foot, sig = field.query(a + s[0] * d, (-d, d))
     same(foot, c0[1:2])
     same(sig, source.sigma[1:2])
+
+
+@PROPERTY
+@given(st.integers(0, 10**6), st.sampled_from([0.0, 1e-12, 1e-9, 1.1e-9, 1e-7, 9e-7, 1e-6, 1.1e-6,
+                                                1e-3]))
+def test_in_wedge_by_signs_is_the_angles_verdict_next_to_the_sides(seed, off):
+    # directions a little off a side (or off its opposite), of lengths far apart:
+    # where the signs decide, they must give the angles' verdict
+    rng = np.random.default_rng(seed)
+    n = 300
+    a = rng.uniform(-np.pi, np.pi, n)
+    special = rng.choice([1e-12, np.pi, 2 * np.pi - 1e-8], n)
+    b = a + np.where(rng.uniform(size=n) < 0.5, rng.uniform(0, 2 * np.pi, n), special)
+    side = np.where(rng.uniform(size=n) < 0.5, a, b) + rng.choice([0.0, np.pi], n)
+    t = side + rng.choice([-1.0, 1.0], n) * off
+    length = np.exp(rng.uniform(-30, 30, (3, n, 1)))
+    o = length[0] * np.column_stack([np.cos(a), np.sin(a)])
+    i = length[1] * np.column_stack([np.cos(b), np.sin(b)])
+    d = length[2] * np.column_stack([np.cos(t), np.sin(t)])
+    for k in range(n):
+        assert K.in_wedge_compiled(*d[k], *o[k], *i[k]) == K.wedge_by_angles_compiled(
+            *d[k], *o[k], *i[k]), (d[k], o[k], i[k])
+
+
+def test_in_wedge_of_zero_or_huge_directions_is_the_angles_verdict():
+    e, n = (1.0, 0.0), (0.0, 1.0)
+    for d in [(0.0, 0.0), (1e-200, 1e-200), (1e200, -1e200), (-1e-170, 3e-170), (np.nan, 1.0)]:
+        for o, i in [(e, n), (n, e), ((1e-160, 0.0), (0.0, 1e160)), ((0.0, 0.0), e)]:
+            assert K.in_wedge_compiled(*d, *o, *i) == K.wedge_by_angles_compiled(*d, *o, *i)
+
+
+@PROPERTY
+@given(st.integers(0, 10**6), st.integers(0, 200))
+def test_lex_order_is_numpy_s_lexsort_and_stable_order_its_stable_argsort(seed, n):
+    rng = np.random.default_rng(seed)
+    k0, k1, k2 = rng.integers(-2, 3, (3, n))
+    same(K.lex_order_compiled(k0, k1, k2), np.lexsort((k2, k1, k0)))
+    x = rng.choice([0.0, -0.0, 1.0, -1.5, np.nan, np.inf, -np.inf], n)
+    y = rng.choice([0.0, np.nan, 2.0], n)
+    same(K.stable_order_compiled(x), np.argsort(x, kind="stable"))
+    same(K.lex_order_compiled(x, y, y), np.lexsort((y, x)))
+    same(K.stable_order_compiled(np.zeros(n)), np.arange(n))  # all equal: as they came
+
+
+def test_lex_order_known_answers():
+    same(K.lex_order_compiled(np.array([2, 1, 2, 1]), np.array([0, 5, 0, 5]),
+                              np.array([1, 0, 0, 0])), np.array([1, 3, 2, 0]))
+    same(K.stable_order_compiled(np.array([np.nan, 1.0, np.nan, 0.0])), np.array([3, 1, 0, 2]))
+    same(K.stable_order_compiled(np.zeros(0)), np.zeros(0, np.int64))
+
+
+@pytest.mark.parametrize("scale", SCALES)
+def test_straight_feet_take_the_lowest_edge_among_equal_distances(scale):
+    # x sees both ends of a V-shaped C0 at one distance: the first edge's foot wins,
+    # though only squares within 1e-12 of the least get their hypot at first
+    c0 = scale * np.array([[-1.0, 1.0], [0.0, 0.0], [1.0, 1.0]])
+    ring = np.vstack([c0, scale * np.array([[1.0, 3.0], [-1.0, 3.0]])])
+    region = geo._Region([ring], scale_of(ring))
+    idx = region.locate(c0)
+    source = geo._Source(c0, region, (region.wedge_out[idx], region.wedge_in[idx]),
+                         bool(region.next[idx[0]] == idx[1]))
+    x = scale * np.array([[0.0, 2.0], [0.1, 2.0]])
+    dist, foot, sig = source.direct(x, None)
+    same(foot, c0[[0, 2]])  # the first edge's end among equals; the nearer end
+    same(sig, source.sigma[[0, 2]])
+    same(dist, np.hypot(*(foot - x).T))
+
+
+@PROPERTY
+@given(st.integers(0, 10**6), st.sampled_from(SCALES))
+def test_bent_feet_at_bounds_a_few_ulps_from_the_limit(seed, scale):
+    # node distances set so that each bound |x - u| + D(u) lies within ulps of the
+    # straight distance less the cut: the nodes taken are those whose bound is below,
+    # by hypot exactly, the nearest visible first (in a square, every node is seen)
+    rng = np.random.default_rng(seed)
+    ring = scale * np.array([[-9, -9], [9, -9], [9, 9], [-9, 9]], float)
+    region = geo._Region([ring], scale_of(ring))
+    x = scale * rng.uniform(-1, 1, (30, 2))
+    pts = scale * rng.uniform(-2, 2, (6, 2))
+    straight = np.full(len(x), 5.0 * scale)
+    cut = 1e-12 * scale
+    limit = straight - cut
+    h = np.hypot(x[:, None, 0] - pts[None, :, 0], x[:, None, 1] - pts[None, :, 1])
+    k = rng.integers(-3, 4, len(pts))
+    node_dist = np.array([limit[0] - h[0, j] for j in range(len(pts))])
+    node_dist = node_dist + k * np.spacing(node_dist)
+    wo = np.tile([1.0, 0.0], (len(pts), 1))  # a zero-width wedge: all around
+    dist, via, foot, sig = K.bent_feet_compiled(
+        x, False, x, x, straight, np.zeros((len(x), 2)), np.zeros(len(x)), pts, node_dist,
+        wo, wo, scale * rng.uniform(-1, 1, (len(pts), 2)), rng.uniform(0, 1, len(pts)),
+        np.arange(len(pts)), cut, *region.kernel_args)
+    lb = h + node_dist[None, :]
+    for i in range(len(x)):
+        below = np.flatnonzero(lb[i] < limit[i])
+        if not len(below):
+            assert via[i] == -1 and dist[i] == straight[i]
+            continue
+        best = below[np.argsort(lb[i, below], kind="stable")[0]]
+        assert via[i] == best and dist[i] == lb[i, best]
+
+
+@PROPERTY
+@given(st.integers(0, 10**6), st.sampled_from(SCALES), st.integers(-40, 40))
+def test_straight_feet_of_a_point_an_ulp_from_a_tie(seed, scale, k):
+    # a V-shaped C0 seen from a point moved k ulps off its axis: the feet at both
+    # ends are at nearly one distance; the nearest by hypot wins, the first among equal
+    rng = np.random.default_rng(seed)
+    w = rng.uniform(0.5, 2.0)
+    c0 = scale * np.array([[-w, 1.0], [0.0, 0.0], [w, 1.0]])
+    ring = np.vstack([c0, scale * np.array([[w, 9.0], [-w, 9.0]])])
+    region = geo._Region([ring], scale_of(ring))
+    idx = region.locate(c0)
+    source = geo._Source(c0, region, (region.wedge_out[idx], region.wedge_in[idx]),
+                         bool(region.next[idx[0]] == idx[1]))
+    y = scale * (1.0 + w * w) + scale * rng.uniform(0.0, 0.5)  # both feet at the ends
+    x = np.array([[k * np.spacing(scale), y]])
+    dist, foot, sig = source.direct(x, None)
+    d = np.hypot(*(c0[[0, 2]] - x).T)
+    j = 0 if d[0] <= d[1] else 1
+    same(foot, c0[[2 * j]])
+    same(dist, d[[j]])
