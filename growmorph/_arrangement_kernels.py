@@ -23,6 +23,7 @@ Functions are written plain and compiled at import by
 
 import numpy as np
 
+from ._counting_sort import bucket_order_compiled
 from ._jit import kernel
 
 __all__ = ["face_cycles_compiled"]
@@ -99,17 +100,8 @@ def face_cycles(coords, sizes, n_holes):
             for h in range(lo, hi):
                 head[h] = ids[h + 1] if h + 1 < hi else ids[lo]
                 face[h] = f
-    # half-edges by tail vertex, in ring order (a counting sort)
-    out_start = np.zeros(n_points + 1, np.int64)
-    for h in range(n_half):
-        out_start[ids[h] + 1] += 1
-    for v in range(n_points):
-        out_start[v + 1] += out_start[v]
-    fill = out_start[:-1].copy()
-    out = np.empty(n_half, np.int64)
-    for h in range(n_half):
-        out[fill[ids[h]]] = h
-        fill[ids[h]] += 1
+    # half-edges by tail vertex, in ring order
+    out_start, out = bucket_order_compiled(ids, n_points)
     twin_face = np.full(n_half, -1, np.int64)
     repeated = False
     for h in range(n_half):

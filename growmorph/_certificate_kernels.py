@@ -23,6 +23,7 @@ import math
 
 import numpy as np
 
+from ._counting_sort import bucket_order_compiled
 from ._jit import kernel
 from .tolerance import TINY
 
@@ -304,17 +305,7 @@ def _pair_order(cv, ce, ct, m):
     vertex's run sorted by (edge, time): by insertion when short, else by
     two stable sorts.
     """
-    n = len(cv)
-    start = np.zeros(m + 1, np.int64)
-    for i in range(n):
-        start[cv[i] + 1] += 1
-    for v in range(m):
-        start[v + 1] += start[v]
-    fill = start[:-1].copy()
-    order = np.empty(n, np.int64)
-    for i in range(n):
-        order[fill[cv[i]]] = i
-        fill[cv[i]] += 1
+    start, order = bucket_order_compiled(cv, m)
     for v in range(m):
         lo, hi = start[v], start[v + 1]
         if hi - lo <= 24:

@@ -117,6 +117,22 @@ def in_wedge(dx, dy, ox, oy, ix, iy):
 in_wedge_compiled = kernel(in_wedge)
 
 
+def clamped_param(x, y, ax, ay, ex, ey):
+    """Where ``(x, y)`` projects on the segment from ``a`` along ``e``, clamped to [0, 1]."""
+    el2 = ex * ex + ey * ey
+    if el2 < TINY:
+        el2 = TINY
+    s = ((x - ax) * ex + (y - ay) * ey) / el2
+    if s < 0.0:
+        return 0.0
+    if s > 1.0:
+        return 1.0
+    return s
+
+
+clamped_param_compiled = kernel(clamped_param)
+
+
 def covers_point(mx, my, edges, eps_len):
     """Whether point ``m`` is inside the region (even-odd) or within ``eps_len`` of its boundary."""
     crossings = 0
@@ -128,14 +144,7 @@ def covers_point(mx, my, edges, eps_len):
             if mx < xi:
                 crossings += 1
         ex, ey = bx - ax, by - ay
-        el2 = ex * ex + ey * ey
-        if el2 < TINY:
-            el2 = TINY
-        t = ((mx - ax) * ex + (my - ay) * ey) / el2
-        if t < 0.0:
-            t = 0.0
-        elif t > 1.0:
-            t = 1.0
+        t = clamped_param_compiled(mx, my, ax, ay, ex, ey)
         h = np.hypot(ax + t * ex - mx, ay + t * ey - my)
         if h < near:
             near = h
@@ -262,14 +271,7 @@ def straight_feet(x, has_wx, wx_out, wx_in, a, b, agrees, vertex_out, vertex_in,
         for j in range(k):
             ax, ay, bx, by = a[j, 0], a[j, 1], b[j, 0], b[j, 1]
             ex, ey = bx - ax, by - ay
-            el2 = ex * ex + ey * ey
-            if el2 < TINY:
-                el2 = TINY
-            s = ((x0 - ax) * ex + (x1 - ay) * ey) / el2
-            if s < 0.0:
-                s = 0.0
-            elif s > 1.0:
-                s = 1.0
+            s = clamped_param_compiled(x0, x1, ax, ay, ex, ey)
             px, py = ax + s * ex, ay + s * ey
             if s <= 1e-12:
                 px, py = ax, ay
