@@ -27,10 +27,11 @@ from ._counting_sort import bucket_order_compiled
 from ._jit import kernel
 from .tolerance import TINY
 
-__all__ = ["collapsed", "crossing_candidates", "simplify", "traces"]
+__all__ = ["collapsed_compiled", "crossing_candidates_compiled", "simplify_compiled",
+           "traces_compiled"]
 
 
-def _place(times, xs, ys, counts, row, t):
+def place(times, xs, ys, counts, row, t):
     """Position ``(x, y)`` of vertex ``row`` at time ``t``: linear between its knots.
 
     The segment is the number of inner knots at or before ``t`` (clipped to
@@ -54,10 +55,10 @@ def _place(times, xs, ys, counts, row, t):
     return x0 + f * (xs[row, seg + 1] - x0), y0 + f * (ys[row, seg + 1] - y0)
 
 
-place = kernel(_place)
+place_compiled = kernel(place)
 
 
-def _simplify(times, points, counts, scale):
+def simplify(times, points, counts, scale):
     """The same motion with the knots where nothing bends dropped: ``(times, xs, ys, counts)``.
 
     A knot between two segments of equal velocity (each coordinate within
@@ -107,10 +108,10 @@ def _simplify(times, points, counts, scale):
     return out_t, out_x, out_y, kept
 
 
-simplify = kernel(_simplify)
+simplify_compiled = kernel(simplify)
 
 
-def _cut(times, counts, rows, grid, out_owner, out_t0, out_t1, out_slab):
+def cut(times, counts, rows, grid, out_owner, out_t0, out_t1, out_slab):
     """Pieces of motion of every vertex (``rows`` one column) or edge (two).
 
     The knots of the piece's rows and the grid, clipped to [0, 1] and
@@ -153,35 +154,35 @@ def _cut(times, counts, rows, grid, out_owner, out_t0, out_t1, out_slab):
     return n
 
 
-cut = kernel(_cut)
+cut_compiled = kernel(cut)
 
 
-def _cross(ux, uy, wx, wy):
+def cross(ux, uy, wx, wy):
     return ux * wy - uy * wx
 
 
-cross = kernel(_cross)
+cross_compiled = kernel(cross)
 
 
-def _proper(px, py, qx, qy, ax, ay, bx, by, eps):
+def proper(px, py, qx, qy, ax, ay, bx, by, eps):
     """Whether segments p-q and a-b cross properly (each one's ends strictly on
     both sides of the other's line, by more than ``eps`` times its length)."""
     d1x, d1y = qx - px, qy - py
     d2x, d2y = bx - ax, by - ay
     ea = eps * np.hypot(d1x, d1y)
     eb = eps * np.hypot(d2x, d2y)
-    o1 = cross(d1x, d1y, ax - px, ay - py)
-    o2 = cross(d1x, d1y, bx - px, by - py)
-    o3 = cross(d2x, d2y, px - ax, py - ay)
-    o4 = cross(d2x, d2y, qx - ax, qy - ay)
+    o1 = cross_compiled(d1x, d1y, ax - px, ay - py)
+    o2 = cross_compiled(d1x, d1y, bx - px, by - py)
+    o3 = cross_compiled(d2x, d2y, px - ax, py - ay)
+    o4 = cross_compiled(d2x, d2y, qx - ax, qy - ay)
     return (((o1 > ea and o2 < -ea) or (o1 < -ea and o2 > ea))
             and ((o3 > eb and o4 < -eb) or (o3 < -eb and o4 > eb)))
 
 
-proper = kernel(_proper)
+proper_compiled = kernel(proper)
 
 
-def _contacts(q0x, q0y, q1x, q1y, a0x, a0y, a1x, a1y, b0x, b0y, b1x, b1y, eps, scale, out):
+def contacts(q0x, q0y, q1x, q1y, a0x, a0y, a1x, a1y, b0x, b0y, b1x, b1y, eps, scale, out):
     """Roots in [0, 1] of ``cross(b - a, q - a)`` (all linear in the piece's own
     time) with q inside the edge: writes up to two into ``out``, returns how many.
 
@@ -193,9 +194,9 @@ def _contacts(q0x, q0y, q1x, q1y, a0x, a0y, a1x, a1y, b0x, b0y, b1x, b1y, eps, s
     dex, dey = (b1x - b0x) - (a1x - a0x), (b1y - b0y) - (a1y - a0y)
     w0x, w0y = q0x - a0x, q0y - a0y
     dwx, dwy = (q1x - q0x) - (a1x - a0x), (q1y - q0y) - (a1y - a0y)
-    c0 = cross(e0x, e0y, w0x, w0y)
-    c1 = cross(e0x, e0y, dwx, dwy) + cross(dex, dey, w0x, w0y)
-    c2 = cross(dex, dey, dwx, dwy)
+    c0 = cross_compiled(e0x, e0y, w0x, w0y)
+    c1 = cross_compiled(e0x, e0y, dwx, dwy) + cross_compiled(dex, dey, w0x, w0y)
+    c2 = cross_compiled(dex, dey, dwx, dwy)
     zero = eps * scale  # cross products are lengths squared
     if not (abs(c0) + abs(c1) + abs(c2)) > zero:
         return 0
@@ -226,10 +227,10 @@ def _contacts(q0x, q0y, q1x, q1y, a0x, a0y, a1x, a1y, b0x, b0y, b1x, b1y, eps, s
     return n
 
 
-contacts = kernel(_contacts)
+contacts_compiled = kernel(contacts)
 
 
-def _starts_within(mine, start, strict):
+def starts_within(mine, start, strict):
     """``[first, last)`` of the boxes whose left side (``start``, sorted) lies in the x
     range of each of ``mine`` (sorted by left side too); strictly right of its
     left side when ``strict``. Where the range starts only moves forward."""
@@ -249,10 +250,10 @@ def _starts_within(mine, start, strict):
     return first, last
 
 
-starts_within = kernel(_starts_within)
+starts_within_compiled = kernel(starts_within)
 
 
-def _keep_meeting(mine, mine_idx, others_idx, ylo, yhi, first, last, out_mine, out_others, n):
+def keep_meeting(mine, mine_idx, others_idx, ylo, yhi, first, last, out_mine, out_others, n):
     """Write the pairs of ``[first, last)`` ranges whose y ranges meet from ``n`` on;
     returns the new count. A pair is written anyway and kept by moving on, not
     by a branch (about half are kept: a branch would be mispredicted half the
@@ -266,10 +267,10 @@ def _keep_meeting(mine, mine_idx, others_idx, ylo, yhi, first, last, out_mine, o
     return n
 
 
-keep_meeting = kernel(_keep_meeting)
+keep_meeting_compiled = kernel(keep_meeting)
 
 
-def _box_pairs(abox, a_idx, bbox, b_idx):
+def box_pairs(abox, a_idx, bbox, b_idx):
     """Pairs ``(i, j)`` of boxes ``abox[i]``, ``bbox[j]`` (rows xlo, ylo, xhi, yhi) that
     meet, for ``i`` in ``a_idx`` and ``j`` in ``b_idx``; closed boxes, touching counts.
 
@@ -283,22 +284,22 @@ def _box_pairs(abox, a_idx, bbox, b_idx):
     b_idx = b_idx[np.argsort(bbox[b_idx, 0], kind="mergesort")]
     a_sorted = abox[a_idx]
     b_sorted = bbox[b_idx]
-    a_first, a_last = starts_within(a_sorted, b_sorted[:, 0].copy(), False)
-    b_first, b_last = starts_within(b_sorted, a_sorted[:, 0].copy(), True)
+    a_first, a_last = starts_within_compiled(a_sorted, b_sorted[:, 0].copy(), False)
+    b_first, b_last = starts_within_compiled(b_sorted, a_sorted[:, 0].copy(), True)
     total = (a_last - a_first).sum() + (b_last - b_first).sum()
     pa = np.empty(total, np.int64)
     pb = np.empty(total, np.int64)
-    n = keep_meeting(a_sorted, a_idx, b_idx, b_sorted[:, 1].copy(), b_sorted[:, 3].copy(),
+    n = keep_meeting_compiled(a_sorted, a_idx, b_idx, b_sorted[:, 1].copy(), b_sorted[:, 3].copy(),
                      a_first, a_last, pa, pb, 0)
-    n = keep_meeting(b_sorted, b_idx, a_idx, a_sorted[:, 1].copy(), a_sorted[:, 3].copy(),
+    n = keep_meeting_compiled(b_sorted, b_idx, a_idx, a_sorted[:, 1].copy(), a_sorted[:, 3].copy(),
                      b_first, b_last, pb, pa, n)
     return pa[:n], pb[:n]
 
 
-box_pairs = kernel(_box_pairs)
+box_pairs_compiled = kernel(box_pairs)
 
 
-def _pair_order(cv, ce, ct, m):
+def pair_order(cv, ce, ct, m):
     """The order of contacts by vertex, then edge, then time.
 
     A counting sort by vertex (contacts per vertex are few), then each
@@ -324,10 +325,10 @@ def _pair_order(cv, ce, ct, m):
     return order
 
 
-pair_order = kernel(_pair_order)
+pair_order_compiled = kernel(pair_order)
 
 
-def _crossing_candidates(times, xs, ys, counts, nxt, prv, eps, scale, slabs):
+def crossing_candidates(times, xs, ys, counts, nxt, prv, eps, scale, slabs):
     """Every contact of a vertex with a non-adjacent edge after which they cross.
 
     Returns ``(t, v, e, after)``: the time of the contact, the vertex, the
@@ -350,18 +351,18 @@ def _crossing_candidates(times, xs, ys, counts, nxt, prv, eps, scale, slabs):
     v0 = np.empty(nv_max)
     v1 = np.empty(nv_max)
     vs = np.empty(nv_max, np.int64)
-    nv = cut(times, counts, vrows, grid, vo, v0, v1, vs)
+    nv = cut_compiled(times, counts, vrows, grid, vo, v0, v1, vs)
     eo = np.empty(ne_max, np.int64)
     e0 = np.empty(ne_max)
     e1 = np.empty(ne_max)
     es = np.empty(ne_max, np.int64)
-    ne = cut(times, counts, erows, grid, eo, e0, e1, es)
+    ne = cut_compiled(times, counts, erows, grid, eo, e0, e1, es)
     vp = np.empty((nv, 4))  # x0, y0, x1, y1
     vbox = np.empty((nv, 4))  # xlo, ylo, xhi, yhi
     v_moves = np.empty(nv, np.bool_)
     for i in range(nv):
-        x0, y0 = place(times, xs, ys, counts, vo[i], v0[i])
-        x1, y1 = place(times, xs, ys, counts, vo[i], v1[i])
+        x0, y0 = place_compiled(times, xs, ys, counts, vo[i], v0[i])
+        x1, y1 = place_compiled(times, xs, ys, counts, vo[i], v1[i])
         vp[i, 0], vp[i, 1], vp[i, 2], vp[i, 3] = x0, y0, x1, y1
         dx = shift * vs[i]
         vbox[i, 0] = min(x0, x1) + dx
@@ -376,10 +377,10 @@ def _crossing_candidates(times, xs, ys, counts, nxt, prv, eps, scale, slabs):
     for i in range(ne):
         a = eo[i]
         b = nxt[a]
-        ax0, ay0 = place(times, xs, ys, counts, a, e0[i])
-        ax1, ay1 = place(times, xs, ys, counts, a, e1[i])
-        bx0, by0 = place(times, xs, ys, counts, b, e0[i])
-        bx1, by1 = place(times, xs, ys, counts, b, e1[i])
+        ax0, ay0 = place_compiled(times, xs, ys, counts, a, e0[i])
+        ax1, ay1 = place_compiled(times, xs, ys, counts, a, e1[i])
+        bx0, by0 = place_compiled(times, xs, ys, counts, b, e0[i])
+        bx1, by1 = place_compiled(times, xs, ys, counts, b, e1[i])
         ep[i, 0], ep[i, 1], ep[i, 2], ep[i, 3] = ax0, ay0, ax1, ay1
         ep[i, 4], ep[i, 5], ep[i, 6], ep[i, 7] = bx0, by0, bx1, by1
         dx = shift * es[i]
@@ -393,8 +394,8 @@ def _crossing_candidates(times, xs, ys, counts, nxt, prv, eps, scale, slabs):
     # broad phase: nothing starts between two pieces that both rest, and an
     # edge of zero length cannot be crossed properly
     real = np.flatnonzero(e_real)
-    pv1, pe1 = box_pairs(vbox, np.flatnonzero(v_moves), ebox, real)
-    pv2, pe2 = box_pairs(vbox, np.flatnonzero(~v_moves), ebox, real[e_moves[real]])
+    pv1, pe1 = box_pairs_compiled(vbox, np.flatnonzero(v_moves), ebox, real)
+    pv2, pe2 = box_pairs_compiled(vbox, np.flatnonzero(~v_moves), ebox, real[e_moves[real]])
     pv = np.concatenate((pv1, pv2))
     pe = np.concatenate((pe1, pe2))
     cap = 1024
@@ -437,7 +438,7 @@ def _crossing_candidates(times, xs, ys, counts, nxt, prv, eps, scale, slabs):
         if ((q0x == a0x and q0y == a0y and q1x == a1x and q1y == a1y)
                 or (q0x == b0x and q0y == b0y and q1x == b1x and q1y == b1y)):
             continue
-        nr = contacts(q0x, q0y, q1x, q1y, a0x, a0y, a1x, a1y,
+        nr = contacts_compiled(q0x, q0y, q1x, q1y, a0x, a0y, a1x, a1y,
                       b0x, b0y, b1x, b1y, eps, scale, roots)
         for j in range(nr):
             r = roots[j]
@@ -459,7 +460,7 @@ def _crossing_candidates(times, xs, ys, counts, nxt, prv, eps, scale, slabs):
             ce[nc] = e
             nc += 1
     # by pair, then time: the same contact seen by two pieces or as a double root once
-    order = pair_order(cv[:nc], ce[:nc], ct[:nc], m)
+    order = pair_order_compiled(cv[:nc], ce[:nc], ct[:nc], m)
     ct, cv, ce = ct[order], cv[order], ce[order]
     keep = np.ones(nc, np.bool_)
     for i in range(1, nc):
@@ -483,24 +484,24 @@ def _crossing_candidates(times, xs, ys, counts, nxt, prv, eps, scale, slabs):
         f = nxt[e]
         w = nxt[v]
         u = prv[v]
-        ux, uy = place(times, xs, ys, counts, u, a)
-        qx, qy = place(times, xs, ys, counts, v, a)
-        wx, wy = place(times, xs, ys, counts, w, a)
-        ax, ay = place(times, xs, ys, counts, e, a)
-        bx, by = place(times, xs, ys, counts, f, a)
+        ux, uy = place_compiled(times, xs, ys, counts, u, a)
+        qx, qy = place_compiled(times, xs, ys, counts, v, a)
+        wx, wy = place_compiled(times, xs, ys, counts, w, a)
+        ax, ay = place_compiled(times, xs, ys, counts, e, a)
+        bx, by = place_compiled(times, xs, ys, counts, f, a)
         if not (u == e or u == f or v == e or v == f):
-            if proper(ux, uy, qx, qy, ax, ay, bx, by, eps):
+            if proper_compiled(ux, uy, qx, qy, ax, ay, bx, by, eps):
                 hit[i] = True
                 continue
         if not (v == e or v == f or w == e or w == f):
-            hit[i] = proper(qx, qy, wx, wy, ax, ay, bx, by, eps)
+            hit[i] = proper_compiled(qx, qy, wx, wy, ax, ay, bx, by, eps)
     return ct[hit], cv[hit], ce[hit], after[hit]
 
 
-crossing_candidates = kernel(_crossing_candidates)
+crossing_candidates_compiled = kernel(crossing_candidates)
 
 
-def _collapsed(frames):
+def collapsed(frames):
     """Whether each ``(T, M, 2)`` frame has all its vertices at one point.
 
     Most frames differ at their second vertex already: the loop stops at
@@ -517,10 +518,10 @@ def _collapsed(frames):
     return out
 
 
-collapsed = kernel(_collapsed)
+collapsed_compiled = kernel(collapsed)
 
 
-def _traces(ring, shape, off_tol):
+def traces(ring, shape, off_tol):
     """Whether ``ring`` runs along ``shape``: its vertices in order and every other
     vertex of ``ring`` strictly inside the edge of ``shape`` it lies on, moving forward.
 
@@ -563,4 +564,4 @@ def _traces(ring, shape, off_tol):
     return k == n - 1
 
 
-traces = kernel(_traces)
+traces_compiled = kernel(traces)

@@ -70,7 +70,12 @@ from typing import NamedTuple
 import numpy as np
 import shapely
 
-from ._certificate_kernels import collapsed, crossing_candidates, simplify, traces
+from ._certificate_kernels import (
+    collapsed_compiled,
+    crossing_candidates_compiled,
+    simplify_compiled,
+    traces_compiled,
+)
 from .geometry import crossing_frames
 from .tolerance import TINY, scale_of, tol
 
@@ -153,9 +158,9 @@ def first_crossing_time(morph, eps: float | None = None):
     scale = scale_of(vp.points.reshape(-1, 2))  # dropping straight knots keeps the box
     eps = tol.collinear * scale if eps is None else eps
     nxt, prv = _ring_neighbours(rings, m)
-    times, xs, ys, counts = simplify(vp.times, vp.points, vp.counts, scale)
-    t, cv, ce, after = crossing_candidates(times, xs, ys, counts, nxt, prv, float(eps), scale,
-                                           _SLABS)
+    times, xs, ys, counts = simplify_compiled(vp.times, vp.points, vp.counts, scale)
+    t, cv, ce, after = crossing_candidates_compiled(times, xs, ys, counts, nxt, prv, float(eps),
+                                                    scale, _SLABS)
     if len(rings) > 1 and len(t):
         t = t[_rings_open(morph, cv, ce, after)]
     return float(t.min()) if len(t) else None
@@ -200,7 +205,7 @@ def invalid_frames(frames) -> np.ndarray:
     g = f if finite.all() else f[finite]
     # closed by us: shapely closes open rings one at a time, three times slower
     rings = shapely.linearrings(np.concatenate([g, g[:, :1]], axis=1))
-    out[finite] = ~shapely.is_simple(rings) | collapsed(g)
+    out[finite] = ~shapely.is_simple(rings) | collapsed_compiled(g)
     return out
 
 
@@ -362,7 +367,7 @@ def _traces(ring, shape) -> bool:
     "not recognised" (the caller then compares regions).
     """
     shape = np.ascontiguousarray(shape, dtype=np.float64)
-    return bool(traces(np.ascontiguousarray(ring, dtype=np.float64), shape,
+    return bool(traces_compiled(np.ascontiguousarray(ring, dtype=np.float64), shape,
                        tol.length * scale_of(shape)))
 
 

@@ -13,7 +13,10 @@ from hypothesis import strategies as st
 
 import growmorph
 from growmorph import PathMorph, VertexPaths
-from growmorph._certificate_kernels import collapsed, crossing_candidates, simplify, traces
+from growmorph._certificate_kernels import collapsed_compiled as collapsed
+from growmorph._certificate_kernels import crossing_candidates_compiled as crossing_candidates
+from growmorph._certificate_kernels import simplify_compiled as simplify
+from growmorph._certificate_kernels import traces_compiled as traces
 from growmorph.certificate import _ring_neighbours, _traces, first_crossing_time
 from growmorph.tolerance import scale_of, tol
 
