@@ -1,11 +1,14 @@
-"""The certificate's exact crossing search as compiled loops (see :mod:`growmorph.certificate`).
+"""The certificate's compiled loops (see :mod:`growmorph.certificate`): the exact
+crossing search, the knot simplification before it, the endpoint trace and the
+collapse test of sampled frames.
 
 :func:`growmorph.certificate.first_crossing_time` explains the method; this
 module is its arithmetic, in the same order as the array code it replaced
-(whose results it keeps, tests pin them), but as loops: the broad phase
-meets tens of thousands of box pairs per morph and the narrow phase solves a
-quadratic for each, and as numpy calls over those pairs the gathers and
-temporaries cost ten times the arithmetic.
+(the same first crossing times and verdicts, bit for bit, on 720 morphs of the
+dev corpora when it was written), but as loops: the broad phase meets tens
+of thousands of box pairs per morph and the narrow phase solves a quadratic
+for each, and as numpy calls over those pairs the gathers and temporaries
+cost several times the arithmetic.
 
 The layout: paths are ``times (M, K)`` and ``xs, ys (M, K)`` with ``counts``
 knots per path (padded with the last knot), times in [0, 1] and sorted along

@@ -6,13 +6,18 @@ geodesic growth and the frame evaluation is made of many small pieces
 where each numpy call costs microseconds of overhead for nanoseconds of
 arithmetic. A loop compiled by numba does the same arithmetic without the
 calls. Kernels are written as plain functions over numpy arrays and
-wrapped by :func:`kernel`; the code that calls them stays numpy.
+wrapped at module level, ``name_compiled = kernel(name)``; the code that
+calls them stays numpy, and a kernel calls other kernels by their compiled
+names. Plain functions, not decorated ones, because mutation testing
+(``benchmarks/mutation_score.py``) mutates only undecorated functions and
+runs them as Python.
 
 The settings, and why:
 
-- ``cache=True``: compiled once per machine and kept next to the module
-  (or in the user's cache folder when that is read-only); later processes
-  load the machine code in milliseconds.
+- ``cache=True``: compiled once per machine (and again after the module's
+  source changes) and kept next to the module, or in the user's cache
+  folder when that is read-only; later processes load the machine code (a
+  few tenths of a second for all kernels a morph meets).
 - ``error_model="numpy"``: a division by zero gives ``inf`` or ``nan`` as
   in numpy instead of raising, so a kernel can mirror a numpy expression
   and give the same numbers, bit for bit (no ``fastmath`` either: IEEE
