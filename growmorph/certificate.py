@@ -109,6 +109,16 @@ class Validity(NamedTuple):
     reason: str
 
 
+def _check_planar(vp):
+    """Refuse vertex paths that are not 2D: the certificate is about outlines in the plane."""
+    from .errors import UnsupportedShapeError
+
+    if vp.dim != 2:
+        raise UnsupportedShapeError(
+            f"validity: the certificate takes 2D vertex paths, these have {vp.dim} coordinates "
+            "per vertex")
+
+
 def _ring_neighbours(rings, m):
     """(M,) next and previous vertex of every vertex along its own ring."""
     nxt = np.arange(1, m + 1)
@@ -151,6 +161,7 @@ def first_crossing_time(morph, eps: float | None = None):
     0.5
     """
     vp = morph.paths
+    _check_planar(vp)
     m = len(vp)
     rings = morph.rings
     if m < 4 and len(rings) == 1:
@@ -262,6 +273,7 @@ def validity(morph, frames: int = 201) -> Validity:
         raise UnsupportedShapeError(
             f"validity: {type(morph).__name__} is not made of vertex paths; "
             "the certificate takes vertex-path morphs (every method but edge-angle)")
+    _check_planar(morph.paths)
     several = len(morph.rings) > 1
     off, why = (_rings_endpoint_mismatch(morph) if several else (_endpoint_mismatch(morph), ""))
     if off is not None:

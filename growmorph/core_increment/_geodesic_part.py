@@ -606,7 +606,7 @@ def part_rings(c1, c0, closed):
     """
     n1, n0 = len(c1), len(c0)
     if closed:
-        same_cut = not (c1[1, 0] == c1[n1 - 2, 0] and c1[1, 1] == c1[n1 - 2, 1]) or n1 < 4
+        same_cut = n1 < 4 or not (c1[1, 0] == c1[n1 - 2, 0] and c1[1, 1] == c1[n1 - 2, 1])
         lo, hi = (0, n1 - 1) if same_cut else (1, n1 - 2)
         ccw, certain = _orientation_compiled(c1, lo, hi)
         m = hi - lo

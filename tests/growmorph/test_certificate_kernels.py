@@ -359,3 +359,15 @@ def test_a_frame_is_collapsed_only_when_every_vertex_is_the_first():
     f[2, 1] = [0, 1]   # only the second vertex apart
     assert collapsed(f).tolist() == [False, False, False]
 
+
+
+@pytest.mark.parametrize("dim", [1, 3])
+def test_paths_that_are_not_2d_are_refused_not_read_past_their_end(dim):
+    from growmorph.errors import UnsupportedShapeError
+
+    times = np.tile([0.0, 0.5, 1.0], (4, 1))
+    pts = np.random.default_rng(0).normal(size=(4, 3, dim))
+    m = PathMorph(square(0, 0, 1), square(0, 0, 1), VertexPaths(times, pts), "linear")
+    for check in (first_crossing_time, growmorph.validity):
+        with pytest.raises(UnsupportedShapeError, match="2D vertex paths"):
+            check(m)
