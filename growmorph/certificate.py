@@ -71,7 +71,7 @@ import numpy as np
 import shapely
 
 from ._certificate_kernels import (
-    collapsed_compiled,
+    closed_distinct_compiled,
     crossing_candidates_compiled,
     simplify_compiled,
     traces_compiled,
@@ -200,23 +200,37 @@ def invalid_frames(frames) -> np.ndarray:
     what remains must be a valid polygon: no crossing, no touching, no
     zero-width spike, at least three distinct vertices. For one ring that
     is GEOS's simplicity test of the ring (``is_simple``: no two edges meet
-    but neighbours at their shared vertex) plus "not collapsed to one
-    point", which ``is_simple`` passes; it skips the topology graph that
-    ``is_valid`` builds (three quarters of the time), with the same verdict on
-    every frame of every method on the dev corpus (95 520 frames, 45 068 of
-    them invalid) and on random small-grid rings (tests pin both). Repeats
-    need not be dropped first: GEOS's noding drops zero-length segments
-    itself (a test pins this too).
+    but neighbours at their shared vertex) once it has three distinct
+    vertices; it skips the topology graph that ``is_valid`` builds (three
+    quarters of the time), with the same verdict on every frame of every
+    method on the dev corpus (95 520 frames, 45 068 of them invalid) and on
+    random small-grid rings (tests pin both). The repeats are dropped and the
+    rings closed by one compiled pass and given to GEOS as ragged arrays
+    (single-ring polygons: the same verdicts as rings, on 95 520 frames of
+    the dev corpora's morphs): no Python per frame, and fewer vertices to
+    node, where stacked growth vertices are many.
     """
-    f = np.asarray(frames, dtype=np.float64)
+    f = np.ascontiguousarray(frames, dtype=np.float64)
     if f.shape[1] < 3:
         return np.ones(f.shape[0], bool)
     finite = np.isfinite(f).all(axis=(1, 2))
     out = ~finite
     g = f if finite.all() else f[finite]
-    # closed by us: shapely closes open rings one at a time, three times slower
-    rings = shapely.linearrings(np.concatenate([g, g[:, :1]], axis=1))
-    out[finite] = ~shapely.is_simple(rings) | collapsed_compiled(g)
+    # the repeats dropped and the rings closed in one compiled pass, handed to
+    # GEOS as ragged arrays (no Python per frame): fewer vertices for it to node
+    coords, offsets = closed_distinct_compiled(g)
+    # fewer than three distinct vertices: a point or a segment, invalid (and no ring for GEOS)
+    ok = np.diff(offsets) - 1 >= 3
+    verdict = np.ones(len(g), bool)
+    if not ok.all():
+        keep = np.repeat(ok, np.diff(offsets))
+        coords = coords[keep]
+        offsets = np.concatenate([[0], np.cumsum(np.diff(offsets)[ok])])
+    if len(offsets) > 1:
+        polygons = shapely.from_ragged_array(shapely.GeometryType.POLYGON, coords,
+                                             (offsets, np.arange(len(offsets))))
+        verdict[ok] = ~shapely.is_simple(polygons)
+    out[finite] = verdict
     return out
 
 

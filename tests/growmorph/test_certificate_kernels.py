@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 
 import growmorph
 from growmorph import PathMorph, VertexPaths
-from growmorph._certificate_kernels import collapsed_compiled as collapsed
+from growmorph._certificate_kernels import closed_distinct_compiled as closed_distinct
 from growmorph._certificate_kernels import crossing_candidates_compiled as crossing_candidates
 from growmorph._certificate_kernels import simplify_compiled as simplify
 from growmorph._certificate_kernels import traces_compiled as traces
@@ -203,12 +203,17 @@ def test_traces_measures_the_distance_off_an_edge_against_the_tolerance():
         assert bool(traces(ring, sq, 1e-3)) is ok
 
 
-def test_collapsed_frames_have_every_vertex_at_the_first():
-    f = np.zeros((4, 5, 2))
-    f[1, 4] = [0, 1e-300]   # one vertex apart, the last
-    f[2, 2] = [1, 0]
-    f[3] += 7.0
-    assert collapsed(f).tolist() == [True, False, False, True]
+def test_closed_distinct_drops_repeats_cyclically_and_closes_each_ring():
+    f = np.array([
+        [[0, 0], [1, 0], [1, 0], [1, 1], [0, 0]],    # the last repeats the first: dropped
+        [[2, 2], [2, 2], [2, 2], [2, 2], [2, 2]],    # one point: kept once, then closed
+        [[0, 0], [0, 1e-300], [0, 0], [0, 0], [5, 5]],  # a difference in the last bit counts
+    ], float)
+    coords, offsets = closed_distinct(f)
+    rings = [coords[a:b].tolist() for a, b in zip(offsets[:-1], offsets[1:])]
+    assert rings[0] == [[1, 0], [1, 1], [0, 0], [1, 0]]
+    assert rings[1] == [[2, 2], [2, 2]]
+    assert rings[2] == [[0, 0], [0, 1e-300], [0, 0], [5, 5], [0, 0]]
 
 
 # -- the same answers as plain Python ----------------------------------------------------
@@ -352,12 +357,13 @@ def test_traces_takes_any_outline_start_and_slanted_edges():
     assert not _traces(beyond, quad)
 
 
-def test_a_frame_is_collapsed_only_when_every_vertex_is_the_first():
-    f = np.zeros((3, 4, 2))
-    f[0, 0] = [1, 0]   # the first vertex apart, in x: the rest agree among themselves
-    f[1, 0] = [0, 1]   # ... in y
-    f[2, 1] = [0, 1]   # only the second vertex apart
-    assert collapsed(f).tolist() == [False, False, False]
+def test_only_a_ring_of_three_distinct_vertices_can_be_valid():
+    f = np.zeros((4, 4, 2))
+    f[0, 0] = [1, 0]             # two distinct points
+    f[1] = [[0, 0], [1, 0], [0, 0], [1, 0]]  # a segment there and back
+    f[2] = [[0, 0], [1, 0], [0, 1], [0, 1]]  # a triangle with a repeat
+    f[3, 1] = [0, 1e-300]        # two points a last bit apart
+    assert growmorph.invalid_frames(f).tolist() == [True, True, False, True]
 
 
 
