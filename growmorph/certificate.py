@@ -42,9 +42,9 @@ about 5-7 ms in all): the exact search 1-4 ms (20 000-50 000 box pairs and
 3 000-14 000 contact roots per morph, most of them vertices that meet an
 edge's end at a knot: stacked vertices parting, or born at one point, which
 are contacts but no crossings), GEOS's simplicity test of the 199 sampled
-frames 1-3 ms (building the rings a third of it), evaluating the frames and
+frames 1-2 ms (building the rings a sixth of it), evaluating the frames and
 the endpoint test a few tenths. The search, the knot simplification, the
-endpoint trace and the collapse test are compiled loops
+endpoint trace and the frames' repeats are compiled loops
 (:mod:`growmorph._certificate_kernels`): as numpy calls over the box pairs,
 the gathers and temporaries cost several times the arithmetic (the array
 version took 4-19 ms for the search alone on the same morphs). The knot
