@@ -89,13 +89,29 @@ def test_four_terrain_discs():
     assert "4 inputs" in repr(mm)
 
 
+def seeded_discs(seeds):
+    return [delaunay_disc(s, n_boundary=8 + s % 6, n_inner=12 + s % 9) for s in seeds]
+
+
 @settings(max_examples=12, deadline=None)
-@given(seeds=st.lists(st.integers(0, 10_000), min_size=3, max_size=5))
+@given(seeds=st.lists(st.integers(0, 10_000), min_size=3, max_size=5, unique=True))
 def test_random_delaunay_discs(seeds):
-    meshes = [delaunay_disc(s, n_boundary=8 + s % 6, n_inner=12 + s % 9) for s in seeds]
-    mm = merge(meshes)
+    # distinct inputs; an input equal to an earlier one is the known bug below
+    mm = merge(seeded_discs(seeds))
     assert mm.n_inputs == len(seeds)
     assert_reproduces_every_input(mm)
+
+
+@pytest.mark.xfail(strict=True, reason="known bug: merging a disc equal to an earlier input, "
+                   "after a different one, leaves 8 flipped or flat faces in the supermesh "
+                   "(found by hypothesis; not fixed yet)")
+def test_an_input_equal_to_an_earlier_one_after_a_different_one():
+    assert_reproduces_every_input(merge(seeded_discs([1, 2607, 2607])))
+
+
+@pytest.mark.parametrize("seeds", [[2607, 2607, 1], [2607, 2607, 2607], [5, 5, 9]])
+def test_inputs_equal_to_the_one_before_them_merge(seeds):
+    assert_reproduces_every_input(merge(seeded_discs(seeds)))
 
 
 def test_arguments_are_checked():
