@@ -58,7 +58,13 @@ class _FirstCompile(event.Listener):
     def on_start(self, ev):
         if not self.said:
             self.said = True
-            print(self.message, file=self.stream, flush=True)
+            # standard error as it is now (a test harness swaps it); a closed or broken
+            # stream loses the notice, never the compilation
+            stream = self.stream if self.stream is not None else sys.stderr
+            try:
+                print(self.message, file=stream, flush=True)
+            except (OSError, ValueError):
+                pass
 
     def on_end(self, ev):
         pass
@@ -77,8 +83,8 @@ def announce_compiling(stream=None, message: str = COMPILING):
     """
     global _announcer
     if _announcer is None:
-        _announcer = _FirstCompile(sys.stderr, message)
+        _announcer = _FirstCompile(stream, message)
         event.register("numba:compile", _announcer)
-    _announcer.stream = stream if stream is not None else sys.stderr
+    _announcer.stream = stream  # None: standard error when it speaks
     _announcer.message = message
     return _announcer

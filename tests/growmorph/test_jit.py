@@ -29,3 +29,24 @@ def test_a_cold_cache_is_announced_once_and_a_warm_one_not_at_all(tmp_path):
     assert runs[0].stdout.split() == ["3.0", "5.0"] == runs[1].stdout.split()
     assert runs[0].stderr.count("compiling") == 1
     assert "compiling" not in runs[1].stderr
+
+
+def test_a_closed_stream_loses_the_notice_not_the_compilation():
+    import io
+
+    from growmorph._jit import _FirstCompile
+
+    stream = io.StringIO()
+    stream.close()
+    listener = _FirstCompile(stream, "compiling")
+    listener.on_start(None)  # no error
+    assert listener.said
+    listener = _FirstCompile(None, "compiling")  # None: standard error at that moment
+    swapped = io.StringIO()
+    old, sys.stderr = sys.stderr, swapped
+    try:
+        listener.on_start(None)
+        listener.on_start(None)  # once only
+    finally:
+        sys.stderr = old
+    assert swapped.getvalue() == "compiling\n"
