@@ -50,13 +50,15 @@ def sampled_is_valid(m, frames=201) -> bool:
     return bool(shapely.is_valid(shapely.polygons(rings)).all())
 
 
-def median_ms(fn, runs):
-    ts = []
+def median_ms_each(fns, runs):
+    """Median ms of each function, called in alternating rounds (the same machine state)."""
+    ts = [[] for _ in fns]
     for _ in range(runs):
-        t0 = time.perf_counter()
-        fn()
-        ts.append(time.perf_counter() - t0)
-    return 1e3 * float(np.median(ts))
+        for fn, out in zip(fns, ts):
+            t0 = time.perf_counter()
+            fn()
+            out.append(time.perf_counter() - t0)
+    return [1e3 * float(np.median(t)) for t in ts]
 
 
 def main(argv=None):
@@ -77,21 +79,23 @@ def main(argv=None):
             v = growmorph.validity(m)  # warm caches of the paths
             sampled_is_valid(m)
             rows.append((method, m.n_vertices, v.certified,
-                         median_ms(lambda m=m: growmorph.validity(m), args.runs),
-                         median_ms(lambda m=m: sampled_is_valid(m), args.runs)))
+                         *median_ms_each([lambda m=m: growmorph.validity(m),
+                                          lambda m=m: growmorph.validity(m, threads=1),
+                                          lambda m=m: sampled_is_valid(m)], args.runs)))
     print(f"{len(pairs)} dev pairs, {len(rows)} morphs, median of {args.runs} calls per morph")
-    print("\n| method | vertices M | morphs | certified | validity ms | sampled is_valid ms "
-          "| ratio |\n|---|---|---|---|---|---|---|")
+    print("\n| method | vertices M | morphs | certified | validity ms | validity, 1 thread ms "
+          "| sampled is_valid ms | ratio |\n|---|---|---|---|---|---|---|---|")
     for method in args.methods.split(","):
         for lo, hi in BANDS:
             sel = [r for r in rows if r[0] == method and lo <= r[1] < hi]
             if not sel:
                 continue
             va = np.median([r[3] for r in sel])
-            sa = np.median([r[4] for r in sel])
+            v1 = np.median([r[4] for r in sel])
+            sa = np.median([r[5] for r in sel])
             band = f"{lo}-{hi - 1}" if hi < 10**9 else f">= {lo}"
             print(f"| {method} | {band} | {len(sel)} | {sum(r[2] for r in sel)} | {va:.1f} "
-                  f"| {sa:.1f} | {va / sa:.2f} |")
+                  f"| {v1:.1f} | {sa:.1f} | {va / sa:.2f} |")
     print("\nload average at end: " + " ".join(f"{x:.2f}" for x in os.getloadavg()))
 
 

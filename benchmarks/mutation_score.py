@@ -43,6 +43,7 @@ REPO = Path(__file__).resolve().parents[1]
 MODULES = {
     "certificate_kernels": ("growmorph/_certificate_kernels.py",
                             ["tests/growmorph/test_certificate*.py"]),
+    "first_failure": ("growmorph/_first_failure.py", ["tests/growmorph/test_first_failure.py"]),
     "paths_kernel": ("growmorph/_paths_kernel.py", ["tests/growmorph/test_paths*.py"]),
     "arrangement_kernels": ("growmorph/_arrangement_kernels.py",
                             ["tests/growmorph/test_arrangement*.py",
@@ -62,6 +63,7 @@ MODULES = {
     "compound": ("growmorph/core_increment/compound.py", ["tests/growmorph/test_compound.py"]),
     "certificate": ("growmorph/certificate.py", ["tests/growmorph/test_certificate.py",
                                                   "tests/growmorph/test_certificate_rings.py",
+                                                  "tests/growmorph/test_first_failure.py",
                                                   "tests/growmorph/study/test_study.py"]),
     "geodesic": ("growmorph/core_increment/geodesic.py", ["tests/growmorph/test_geodesic*.py"]),
     "core_increment": ("growmorph/core_increment/__init__.py",

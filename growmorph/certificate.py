@@ -76,11 +76,17 @@ from ._certificate_kernels import (
     simplify_compiled,
     traces_compiled,
 )
+from ._first_failure import first_failure
 from .geometry import crossing_frames
 from .tolerance import TINY, scale_of, tol
 
 #: Time slabs of the broad phase (more: smaller boxes, more of them).
 _SLABS = 4
+
+#: Vertices times sampled frames from which a helper thread pays: handing work
+#: to another thread and back costs about 0.1 ms, what a 200-vertex morph's
+#: certificate would gain.
+_THREADED_WORK = 250 * 199
 
 __all__ = ["Validity", "first_crossing_time", "invalid_frames", "ring_frame_problems",
            "validity"]
@@ -234,7 +240,7 @@ def invalid_frames(frames) -> np.ndarray:
     return out
 
 
-def validity(morph, frames: int = 201) -> Validity:
+def validity(morph, frames: int = 201, threads: int | None = None) -> Validity:
     """The validity certificate of a vertex-path morph (see the module notes).
 
     Certified means: the first and last frames are the input shapes (the
@@ -263,6 +269,13 @@ def validity(morph, frames: int = 201) -> Validity:
     morph : PathMorph
     frames : int
         Sampled frames for touching and spikes.
+    threads : int, optional
+        1 runs the certificate on the calling thread. By default, where the
+        process may use two cores or more, a helper thread runs the crossing
+        search while the calling thread tests the sampled frames, and then
+        joins it (:mod:`growmorph._first_failure`), for morphs of about 250
+        vertices and more (below that the handover costs what it saves).
+        The answer is the same either way.
 
     Returns
     -------
@@ -292,39 +305,63 @@ def validity(morph, frames: int = 201) -> Validity:
     off, why = (_rings_endpoint_mismatch(morph) if several else (_endpoint_mismatch(morph), ""))
     if off is not None:
         return Validity(False, off, None, why or f"the frame at t = {off:g} is not the input shape")
-    if getattr(morph, "interpolation", "linear") == "cubic":
-        ts = np.linspace(0.0, 1.0, 4 * frames)
-        if several:
-            hit = np.flatnonzero([bool(p) for p in ring_frame_problems(morph, ts)])
-        else:
-            hit = np.flatnonzero(crossing_frames(morph.frames(ts), inner_only=False))
-        t_cross = float(ts[hit[0]]) if len(hit) else None
-    else:
-        t_cross = first_crossing_time(morph)
     ts = np.linspace(0.0, 1.0, frames)[1:-1]
-    if t_cross is not None:
-        ts = ts[ts < t_cross]
-    t_bad, reason = None, ""
-    if len(ts) and several:
-        problems = ring_frame_problems(morph, ts)
-        bad = [k for k, why in enumerate(problems) if why]
-        if bad:
-            t_bad, reason = float(ts[bad[0]]), problems[bad[0]]
-    elif len(ts):
-        bad = np.flatnonzero(invalid_frames(morph.frames(ts)))
-        if len(bad):
-            t_bad = float(ts[bad[0]])
-            from shapely.geometry import Polygon
-            from shapely.validation import explain_validity
-
-            ring = morph.at(t_bad)
-            ring = ring[np.any(ring != np.roll(ring, 1, axis=0), axis=1)]
-            reason = explain_validity(Polygon(ring)) if len(ring) >= 3 else "collapsed"
+    if threads is None and len(morph.paths) * len(ts) < _THREADED_WORK:
+        threads = 1
+    # the crossing search and the sampled frames side by side (two cores):
+    # frames at or after the first crossing need no test
+    t_cross, bad, reason = first_failure(_rings_test(morph) if several else _ring_test(morph),
+                                         ts, _crossing_search(morph, frames), threads=threads)
+    t_bad = None if bad is None else float(ts[bad])
     if t_bad is None and t_cross is not None:
         return Validity(False, t_cross, t_cross, "crossing")
     if t_bad is not None:
         return Validity(False, t_bad, t_cross, reason)
     return Validity(True, None, None, "")
+
+
+def _crossing_search(morph, frames):
+    """The first crossing's search: exact for linear paths, on ``4 * frames`` samples for
+    cubic ones."""
+    if getattr(morph, "interpolation", "linear") != "cubic":
+        return lambda: first_crossing_time(morph)
+
+    def sampled():
+        ts = np.linspace(0.0, 1.0, 4 * frames)
+        if len(morph.rings) > 1:
+            hit = np.flatnonzero([bool(p) for p in ring_frame_problems(morph, ts)])
+        else:
+            hit = np.flatnonzero(crossing_frames(morph.frames(ts), inner_only=False))
+        return float(ts[hit[0]]) if len(hit) else None
+
+    return sampled
+
+
+def _ring_test(morph):
+    """The sampled test of a one-ring morph for :func:`first_failure`: GEOS on the frames."""
+    def test(ts):
+        bad = np.flatnonzero(invalid_frames(morph.frames(ts)))
+        if not len(bad):
+            return None, None
+        from shapely.geometry import Polygon
+        from shapely.validation import explain_validity
+
+        ring = morph.at(float(ts[bad[0]]))
+        ring = ring[np.any(ring != np.roll(ring, 1, axis=0), axis=1)]
+        return int(bad[0]), explain_validity(Polygon(ring)) if len(ring) >= 3 else "collapsed"
+
+    return test
+
+
+def _rings_test(morph):
+    """The sampled test of a morph of several rings for :func:`first_failure`."""
+    def test(ts):
+        for k, why in enumerate(ring_frame_problems(morph, ts)):
+            if why:
+                return k, why
+        return None, None
+
+    return test
 
 
 def ring_frame_problems(morph, ts) -> list:
