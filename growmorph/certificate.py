@@ -302,9 +302,9 @@ def validity(morph, frames: int = 201, threads: int | None = None) -> Validity:
             "the certificate takes vertex-path morphs (every method but edge-angle)")
     _check_planar(morph.paths)
     several = len(morph.rings) > 1
-    off, why = (_rings_endpoint_mismatch(morph) if several else (_endpoint_mismatch(morph), ""))
+    off, why = (_rings_endpoint_mismatch if several else _endpoint_mismatch)(morph)
     if off is not None:
-        return Validity(False, off, None, why or f"the frame at t = {off:g} is not the input shape")
+        return Validity(False, off, None, why)
     ts = np.linspace(0.0, 1.0, frames)[1:-1]
     if threads is None and len(morph.paths) * len(ts) < _THREADED_WORK:
         threads = 1
@@ -347,6 +347,8 @@ def _ring_test(morph):
         from shapely.validation import explain_validity
 
         ring = morph.at(float(ts[bad[0]]))
+        if why := _not_finite(ring):
+            return int(bad[0]), why
         ring = ring[np.any(ring != np.roll(ring, 1, axis=0), axis=1)]
         return int(bad[0]), explain_validity(Polygon(ring)) if len(ring) >= 3 else "collapsed"
 
@@ -379,6 +381,8 @@ def _ring_frame_problem(frame, rings) -> str:
     from .geometry import signed_area
     from .morphs import even_odd_geometry, nesting, open_ring
 
+    if why := _not_finite(frame):
+        return why
     kept = [(k, open_ring(frame[lo:hi])) for k, (lo, hi) in enumerate(rings)]
     kept = [(k, r) for k, r in kept if r is not None]
     if not kept:
@@ -400,23 +404,33 @@ def _ring_frame_problem(frame, rings) -> str:
     return ""
 
 
+def _not_finite(frame) -> str:
+    """Why a frame with coordinates that are not numbers is no shape (GEOS refuses
+    them), or ''."""
+    return "" if np.isfinite(frame).all() else "coordinates that are not finite numbers"
+
+
 def _endpoint_mismatch(morph):
-    """0.0 or 1.0 where the frame's region is not the input shape's, else None."""
+    """(t, reason) at t = 0.0 or 1.0 where the frame's region is not the input shape's,
+    else (None, '')."""
     from shapely.geometry import Polygon
 
     for t, shape in ((0.0, morph.source), (1.0, morph.target)):
         ring = np.asarray(morph.at(t))
+        if why := _not_finite(ring):
+            return t, f"the frame at t = {t:g} has {why}"
         ring = ring[np.any(ring != np.roll(ring, 1, axis=0), axis=1)]
         shape = np.asarray(shape, float)
+        mismatch = (t, f"the frame at t = {t:g} is not the input shape")
         if len(ring) < 3:
-            return t
+            return mismatch
         if _traces(ring, shape):
             continue
         want = shapely.make_valid(Polygon(shape))
         got = shapely.make_valid(Polygon(ring))  # what a frame fills (spikes drop out)
         if got.symmetric_difference(want).area > tol.relative * max(want.area, TINY):
-            return t
-    return None
+            return mismatch
+    return None, ""
 
 
 def _traces(ring, shape) -> bool:
@@ -441,6 +455,8 @@ def _rings_endpoint_mismatch(morph):
     for t, shape, key in ((0.0, morph.source, "source_rings"), (1.0, morph.target, "target_rings")):
         points = np.asarray(shape, dtype=np.float64)
         frame = np.asarray(morph.at(t))
+        if why := _not_finite(frame):
+            return t, f"the frame at t = {t:g} has {why}"
         slices = morph.meta.get(key) or _input_slices(points, frame, morph.rings)
         if slices is None:
             return t, (f"the frame at t = {t:g} cannot be compared with the input: its rings "

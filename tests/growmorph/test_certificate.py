@@ -218,6 +218,30 @@ def test_a_frame_collapsed_to_one_point_or_not_finite_is_invalid():
                                                                               False]
 
 
+def nan_knot_morph(rings, knot):
+    """The rings at rest on knots at t = 0, 0.25, 0.5, 1, vertex 2 not a number at ``knot``."""
+    a = np.concatenate(rings)
+    times = np.tile([0.0, 0.25, 0.5, 1.0], (len(a), 1))
+    pts = np.repeat(a[:, None], 4, axis=1)
+    pts[2, knot] = [np.nan, 0.5]
+    stops = np.cumsum([0] + [len(r) for r in rings])
+    return PathMorph(a, a, VertexPaths(times, pts), "linear",
+                     rings=list(zip(stops[:-1].tolist(), stops[1:].tolist())))
+
+
+@pytest.mark.parametrize("rings", [[square(0, 0, 1)], [square(0, 0, 1), square(3, 0, 1)]])
+def test_a_knot_that_is_not_a_number_makes_frames_invalid_and_says_so(rings):
+    # vertex 2 moves towards NaN from t = 0.25 on: those frames are no shape; t = 1 is its last knot
+    v = validity(nan_knot_morph(rings, 2))
+    assert not v.certified and v.first_invalid_t == 0.25 and v.first_crossing_t is None
+    assert v.reason == "coordinates that are not finite numbers"
+    assert validity(nan_knot_morph(rings, 2), threads=2) == v
+    # a NaN at the first knot reaches the frame at t = 0: an endpoint that is not the input
+    v = validity(nan_knot_morph(rings, 0))
+    assert (v.certified, v.first_invalid_t) == (False, 0.0)
+    assert v.reason == "the frame at t = 0 has coordinates that are not finite numbers"
+
+
 def test_frames_of_fewer_than_three_vertices_are_all_invalid():
     for m in (0, 1, 2):
         frames = np.arange(5 * m * 2, dtype=float).reshape(5, m, 2)
