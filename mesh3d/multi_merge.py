@@ -20,6 +20,11 @@ Where the thesis is silent:
   polygon (boundary points of the two within 1e-9 of a turn are one
   point). A split edge's new point sits on the edge in every frame, at the
   fraction of the edge given by the angles.
+- *Coincidences up to rounding.* A group's crossing vertices lie on its
+  inputs' edges only up to rounding, yet the same segment can be in both
+  groups (an input that comes again, or two inputs with one boundary):
+  before the overlay, such contacts are made exact
+  (:mod:`mesh3d.exact_contacts`).
 """
 
 import numpy as np
@@ -27,6 +32,7 @@ import numpy as np
 from growmorph.errors import InvalidOptionError, check_choice
 
 from .errors import OverlayError
+from .exact_contacts import made_exact
 from .mesh import as_arrays, boundary_loop
 from .overlay import (
     _checked,
@@ -159,7 +165,15 @@ def _merge_groups(a, b, meshes):
     ins_b = [(fa[k], loop_a[k]) for k in np.nonzero(~matched_a)[0]]
     Va, uva, Fa2, orig_a, ci_a, cw_a = _split(a, a.uv, loop_a, fa, ins_a, uv_b)
     Vb, uvb, Fb2, orig_b, ci_b, cw_b = _split(b, uv_b, loop_b, fb, ins_b, a.uv)
+    # a group's crossing vertices sit on its inputs' edges only up to rounding, and an edge
+    # between two boundary points can be in both groups (an input repeated, or two inputs
+    # sharing a chord): rounding-close vertices and vertices on edges are made exact
+    (Va, uva, Fa2, orig_a, ci_a, cw_a), (Vb, uvb, Fb2, orig_b, ci_b, cw_b) = made_exact(
+        (Va, uva, Fa2, orig_a, ci_a, cw_a, a.faces), (Vb, uvb, Fb2, orig_b, ci_b, cw_b, b.faces))
     ov = overlay_triangulations(uva, Fa2, uvb, Fb2)
+    if len(flipped_faces(ov.uv, ov.faces)):
+        raise OverlayError("merge: the overlay of two groups has flipped or flat faces "
+                           "(internal error)")
     frames, input_faces = [], []
     for g, V2, F2, orig, ci, cw, ids, w, fmap in (
             (a, Va, Fa2, orig_a, ci_a, cw_a, ov.a_ids, ov.a_weights, ov.face_a),

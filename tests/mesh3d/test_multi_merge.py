@@ -8,9 +8,10 @@ from scipy.spatial import cKDTree
 
 from growmorph.errors import InvalidOptionError
 from mesh3d.errors import InvalidMeshError
+from mesh3d.exact_contacts import points_near_edges
 from mesh3d.mesh import boundary_loop, euler_characteristic
 from mesh3d.multi_merge import MergedMesh, merge
-from mesh3d.overlay import supermesh
+from mesh3d.overlay import SNAP_UV, supermesh
 from mesh3d.predicates import orient2d
 from mesh3d.samples import terrain_disc
 
@@ -94,24 +95,121 @@ def seeded_discs(seeds):
 
 
 @settings(max_examples=12, deadline=None)
-@given(seeds=st.lists(st.integers(0, 10_000), min_size=3, max_size=5, unique=True))
+@given(seeds=st.lists(st.integers(0, 10_000), min_size=3, max_size=5))
 def test_random_delaunay_discs(seeds):
-    # distinct inputs; an input equal to an earlier one is the known bug below
     mm = merge(seeded_discs(seeds))
     assert mm.n_inputs == len(seeds)
     assert_reproduces_every_input(mm)
 
 
-@pytest.mark.xfail(strict=True, reason="known bug: merging a disc equal to an earlier input, "
-                   "after a different one, leaves 8 flipped or flat faces in the supermesh "
-                   "(found by hypothesis; not fixed yet)")
-def test_an_input_equal_to_an_earlier_one_after_a_different_one():
-    assert_reproduces_every_input(merge(seeded_discs([1, 2607, 2607])))
+def assert_no_rounding_close_vertices(mm):
+    """No two vertices within SNAP_UV in the domain: coincidences were made exact."""
+    gap, _ = cKDTree(mm.uv).query(mm.uv, k=2)
+    assert gap[:, 1].min() > SNAP_UV
+
+
+# A disc equal to an earlier input after a different one: the earlier copy's edge between two
+# boundary points (the same chord in both groups) is cut by the other input's crossings, which
+# lie on it only up to rounding (the first example left 8 flipped or flat faces). [2607, 5, 5, 7]:
+# the chord cut differently in both groups; [2607, 11, 100, 2607]: a fan edge of a split runs
+# along a cut edge of the other group; [5, 1, 5, 42, 1]: three stages; [11, 7, 7, 11]: two
+# groups equal up to the rounding of the rotation (vertex on vertex).
+@pytest.mark.parametrize("seeds", [[1, 2607, 2607], [5, 42, 5], [7, 5, 5], [2607, 5, 5, 7],
+                                   [2607, 11, 100, 2607], [5, 1, 5, 42, 1], [11, 7, 7, 11]])
+def test_an_input_equal_to_an_earlier_one_after_a_different_one(seeds):
+    mm = merge(seeded_discs(seeds))
+    assert_reproduces_every_input(mm)
+    assert_no_rounding_close_vertices(mm)
+
+
+def test_a_terrain_disc_in_both_pairs():
+    # the topobathy disc is the second input of the first pair and the first of the second:
+    # its chords are cut by the crossings of a different disc in each (this left flat faces)
+    jack, topo = "jacksboro_fault_dem.npz", "topobathy.npz"
+    mm = merge([terrain_disc(jack, 10), terrain_disc(topo, 9), terrain_disc(topo, 9),
+                terrain_disc(jack, 7)])
+    assert mm.meta["stages"] == 2
+    assert_reproduces_every_input(mm)
+    assert_no_rounding_close_vertices(mm)
 
 
 @pytest.mark.parametrize("seeds", [[2607, 2607, 1], [2607, 2607, 2607], [5, 5, 9]])
 def test_inputs_equal_to_the_one_before_them_merge(seeds):
     assert_reproduces_every_input(merge(seeded_discs(seeds)))
+
+
+@settings(max_examples=15, deadline=None)
+@given(seeds=st.lists(st.sampled_from([1, 5, 7, 11, 42, 2607]), min_size=3, max_size=5))
+def test_discs_from_a_small_pool_repeat_often(seeds):
+    mm = merge(seeded_discs(seeds))
+    assert mm.n_inputs == len(seeds)
+    assert_reproduces_every_input(mm)
+    assert_no_rounding_close_vertices(mm)
+
+
+# A quadrilateral cut by one diagonal (X) and by the other (Y), no interior vertices: every edge
+# of X and Y is a chord of the disc, and their supermesh has the two diagonals' crossing.
+QUAD = np.array([[0, 0, 0], [1.3, 0.1, 0.2], [1.1, 0.9, -0.1], [-0.2, 1.2, 0.3]])
+QUAD_X, QUAD_Y = (QUAD, [[0, 1, 2], [0, 2, 3]]), (QUAD, [[0, 1, 3], [1, 2, 3]])
+
+
+@pytest.mark.parametrize("order", ["XYX", "XYY", "YXY", "YXX", "XYYX", "XYXY"])
+def test_a_repeated_chord_meets_the_crossing_on_it(order):
+    # the third input's diagonal passes through the pair's crossing, up to rounding (the
+    # overlay made a sixth vertex and a sliver face there); it is one vertex now, and the
+    # supermesh is the pair's, four faces around the crossing
+    meshes = [{"X": QUAD_X, "Y": QUAD_Y}[c] for c in order]
+    mm = merge(meshes)
+    assert_reproduces_every_input(mm)
+    sm = supermesh(QUAD_X, QUAD_Y)
+    assert (len(sm.uv), len(sm.faces), sm.n_crossings) == (5, 4, 1)
+    assert (mm.n_vertices, len(mm.faces)) == (5, 4)
+    for k, c in enumerate(order):  # inputs equal to the first X (Y) map faces alike
+        first = order.index(c)
+        np.testing.assert_array_equal(mm.meta["input_faces"][k], mm.meta["input_faces"][first])
+        np.testing.assert_allclose(mm.frame(k), mm.frame(first), rtol=0, atol=1e-12)
+
+
+# A pentagon fanned from corner 0 (X), from corner 1 (Y) and from corner 2 (Z): three crossings
+# in X + Y; X's middle face gets crossings on two of its edges when X comes again, and X and Z,
+# distinct, share the chord (0, 2), which X + Y cuts.
+PENTAGON = np.column_stack([np.cos([0, 1.3, 2.2, 3.5, 4.9]) * [1, 1.2, 0.9, 1.1, 1],
+                            np.sin([0, 1.3, 2.2, 3.5, 4.9]) * [1, 1.2, 0.9, 1.1, 1], np.zeros(5)])
+
+
+def pentagon_fan(k):
+    return PENTAGON, [[k, (k + i) % 5, (k + i + 1) % 5] for i in (1, 2, 3)]
+
+
+PENTAGON_FANS = {"X": pentagon_fan(0), "Y": pentagon_fan(1), "Z": pentagon_fan(2)}
+
+
+@pytest.mark.parametrize("order", ["XYX", "XYY", "YXY", "XYZX", "XYXZ", "XYZ"])
+def test_pentagon_fans_repeated(order):
+    mm = merge([PENTAGON_FANS[c] for c in order])
+    assert_reproduces_every_input(mm)
+    assert_no_rounding_close_vertices(mm)
+    # the pair's supermesh (three crossings) is in the result, vertex for vertex
+    sm = supermesh(PENTAGON_FANS[order[0]], PENTAGON_FANS[order[1]])
+    assert (len(sm.uv), len(sm.faces), sm.n_crossings) == (8, 9, 3)
+    assert set(map(tuple, sm.uv.tolist())) <= set(map(tuple, mm.uv.tolist()))
+
+
+def testpoints_near_edges_rule():
+    # two triangles with the diagonal (0, 2); SNAP_UV is the reach
+    uv = np.array([[0, 0], [1, 0], [1, 1], [0, 1.]])
+    faces = np.array([[0, 1, 2], [0, 2, 3]])
+    pts = np.array([[0.25, 0.25 + 1e-16],  # on the diagonal, up to rounding: near
+                    [0.5, 0.5],  # on it exactly: near
+                    [0.5, 0.5 + 1e-9],  # too far from it
+                    [1e-13, 1e-13],  # at an end: the vertices' business
+                    [1.5, 1.5],  # beyond an end
+                    [1, 1.],  # a vertex already
+                    [0.5, 1e-17]])  # on the edge (0, 1)
+    edges, _, e, p, t = points_near_edges(uv, faces, pts)
+    got = sorted((tuple(edges[i].tolist()), int(j)) for i, j in zip(e, p))
+    assert got == [((0, 1), 6), ((0, 2), 0), ((0, 2), 1)]
+    np.testing.assert_allclose(np.sort(t), [0.25, 0.5, 0.5], atol=1e-15)
 
 
 def test_arguments_are_checked():
