@@ -2,6 +2,14 @@
 
 Widgets write to the model and redraw from it; while a widget is set from
 the model its signals are blocked, so an update does not echo back.
+
+The ``growmorph-editor`` command opens the window with ``warm_up=True``:
+growmorph's compiled loops are compiled, or loaded from numba's cache, in
+the recompute worker (:mod:`gui.warmup`), and the status bar says so while
+numba compiles (a minute on a new machine; never on a warm one). The
+window stays responsive meanwhile: it shows the shapes at once and their
+morph when the worker has computed it (its first job); the side-by-side
+view is built once the warm-up is done (it morphs on the UI thread).
 """
 
 import argparse
@@ -41,6 +49,7 @@ from .compare import CompareView
 from .model import OPTION_CHOICES, PART_METHODS, PER_PART_REFUSED, EditorModel, ring_label
 from .recompute import Recomputer
 from .triangle_picker import install_picker
+from .warmup import COMPILING_MESSAGE
 
 SLIDER_STEPS = 1000
 AUTOSAVE_MS = 30_000
@@ -86,13 +95,23 @@ class _Cancelled(Exception):
 class MainWindow(QMainWindow):
     """The editor: a canvas of the model, its options, a timeline and export."""
 
-    def __init__(self, model: EditorModel | None = None):
+    def __init__(self, model: EditorModel | None = None, warm_up: bool = False):
+        """``warm_up``: warm the compiled kernels in the worker, the first preview there too.
+
+        Off by default, so a window built by a script or a test computes its
+        morph at once; the ``growmorph-editor`` command turns it on.
+        """
         super().__init__()
         self.model = model or EditorModel()
         self.path = None
         self.imported = {}  # role -> the SVG file it came from: never written over
         self.setWindowTitle("growmorph editor")
         self.recompute = Recomputer(self.model, self)  # before the views: they redraw after it
+        self.compiling = False  # numba is compiling the warm-up's kernels: the status says so
+        self.recompute.compiling.connect(self._compiling)
+        self.recompute.warmed.connect(self._warmed)
+        if warm_up:
+            self.recompute.warm_up()  # before anything asks the model for its morph
         self.canvas = Canvas(self.model)
         self.canvas.part_clicked.connect(self.select_part)
         self.canvas.message.connect(lambda text: self.statusBar().showMessage(text))
@@ -164,11 +183,11 @@ class MainWindow(QMainWindow):
         timeline.addWidget(self.crossings)
         timeline.addWidget(self.certificate)
 
-        self.compare = CompareView(self.model)
-        self.compare.hide()
         views = QHBoxLayout()
         views.addWidget(self.canvas, 1)
-        views.addWidget(self.compare, 1)
+        self._views, self._compare = views, None
+        if not self.recompute.warming:
+            self._build_compare()
         left = QVBoxLayout()
         left.addLayout(views, 1)
         left.addLayout(timeline)
@@ -190,6 +209,40 @@ class MainWindow(QMainWindow):
         self.autosave.timeout.connect(self.write_autosave)
         self.autosave.start()
         self.resize(960, 640)
+
+    @property
+    def compare(self) -> CompareView:
+        """The side-by-side view (built on first use while the kernels warm up)."""
+        return self._build_compare()
+
+    def _build_compare(self) -> CompareView:
+        if self._compare is None:
+            self._compare = CompareView(self.model)
+            self._compare.hide()
+            self._views.addWidget(self._compare, 1)
+        return self._compare
+
+    # -- warm-up -----------------------------------------------------------------------
+    def _compiling(self):
+        self.compiling = True
+        self.statusBar().showMessage(COMPILING_MESSAGE)
+
+    def _warmed(self, report):
+        self.compiling = False
+        for step, why in report.failed.items():
+            print(f"growmorph-editor: warming {step} failed: {why}", file=sys.stderr)
+        self._build_compare()
+        self.statusBar().showMessage(self._status())
+
+    def _status(self) -> str:
+        m = self.model
+        if self.compiling:
+            return COMPILING_MESSAGE
+        if m.morph is not None:
+            return "ready"
+        if m.error:
+            return str(m.error)
+        return "computing the preview..." if m.ready and m.defer else "import two shapes"
 
     # -- menus -------------------------------------------------------------------------
     def _menus(self):
@@ -248,8 +301,7 @@ class MainWindow(QMainWindow):
             self.crossings.setText(f"{n} of {len(flags) - 2} frames cross"
                                    if m.morph is not None else "")
             self._show_certificate(m.morph)
-            self.statusBar().showMessage(
-                "ready" if m.morph is not None else (str(err) if err else "import two shapes"))
+            self.statusBar().showMessage(self._status())
 
     def _show_certificate(self, morph):
         """The validity badge: certified, or the first time the outline crosses itself.
@@ -518,7 +570,8 @@ class MainWindow(QMainWindow):
         from PySide6.QtCore import QBuffer, QByteArray, QIODevice
 
         check_target(path)
-        self.recompute.wait()  # the morph and its certificate, as they will be shown
+        # the morph and its certificate, as they will be shown (after a warm-up, however long)
+        self.recompute.wait(-1 if self.recompute.warming else 5000)
         QApplication.processEvents()
         self.canvas.fit()
         data = QByteArray()
@@ -585,7 +638,7 @@ def main(argv=None) -> int:
     except (GrowmorphError, OSError) as err:
         print(f"growmorph-editor: error: {err}", file=sys.stderr)
         return 1
-    window = MainWindow(model)
+    window = MainWindow(model, warm_up=True)
     window.imported = {r: parse_source(getattr(args, r))[0] for r in ("source", "target")
                        if getattr(args, r)}
     if args.project:

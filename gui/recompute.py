@@ -14,9 +14,20 @@ observers ``"certified"`` when it is there. A certificate the library
 cannot give (a morph of several rings before it certifies those, or one
 that fails) is no certificate: :meth:`Recomputer.certificate` reports it as
 ``None`` with the reason, never raises.
+
+At start-up the editor can warm the compiled kernels
+(:meth:`Recomputer.warm_up`, see :mod:`gui.warmup`): the model is deferred
+while the warm-up lasts, so the first preview and every edit meanwhile are
+computed in the worker (ahead of the warm-up steps still waiting), never
+on the UI thread while numba compiles.
 """
 
 from PySide6.QtCore import QObject, QRunnable, QThreadPool, QTimer, Signal
+
+from .warmup import CompileWatch, KernelWarmup, WarmupReport, jit_enabled, warm_steps, with_frames
+
+#: Morph jobs go before warm-up steps waiting in the worker's queue.
+MORPH_PRIORITY, WARMUP_PRIORITY = 1, 0
 
 SLOW_SECONDS = 0.03
 PAUSE_MS = 40
@@ -64,7 +75,15 @@ class _Job(QRunnable):
 
 
 class Recomputer(QObject):
-    """Watches a model; defers and backgrounds its morph when computing it is slow."""
+    """Watches a model; defers and backgrounds its morph when computing it is slow.
+
+    Signals ``compiling`` (numba started compiling during the warm-up) and
+    ``warmed`` (the warm-up is over; its :class:`gui.warmup.WarmupReport`)
+    arrive in the UI thread.
+    """
+
+    compiling = Signal()
+    warmed = Signal(object)
 
     def __init__(self, model, parent=None, slow_seconds: float = SLOW_SECONDS):
         super().__init__(parent)
@@ -85,23 +104,81 @@ class Recomputer(QObject):
         self.timer.setInterval(PAUSE_MS)
         self.timer.timeout.connect(self._start)
         self.pending = 0
+        self.warming = False  # warm-up steps are in the worker
+        self.report = None  # the WarmupReport of the warm-up, filled as its steps end
+        self._warm_jobs = []  # its KernelWarmup jobs, kept until all are done
+        self._warm_left = 0  # how many of them are not done yet
+        self._watch = None  # its CompileWatch
         model.subscribe(self._on_model)
+
+    def warm_up(self, steps=None) -> bool:
+        """Compile (or load from numba's cache) the kernels in the worker; whether it started.
+
+        Call it before the first morph is asked for. While the warm-up lasts
+        the model is deferred: the morph of the current state is the
+        worker's first job (its frames evaluated there too), each edit's
+        morph goes ahead of the steps still waiting, and ``compiling`` is
+        emitted once if numba compiles anything, in any thread. ``warmed``
+        follows the last step. Does nothing, and returns False, when kernels
+        are not compiled (``NUMBA_DISABLE_JIT=1``).
+
+        Parameters
+        ----------
+        steps : list of (str, callable), optional
+            The warm-up steps (default :func:`gui.warmup.warm_steps`).
+        """
+        if not jit_enabled() or self.warming:
+            return False
+        steps = list(warm_steps() if steps is None else steps)
+        self.warming = True
+        self.model.defer = True
+        self.report = WarmupReport()
+        self._watch = CompileWatch(self.compiling.emit)  # emitted in a worker: queued here
+        self._watch.start()
+        if self.model.ready:
+            self._start()  # the first preview: the worker's first job
+        for name, work in steps:
+            job = KernelWarmup(name, work)
+            job.signals.done.connect(self._step_done)
+            self._warm_jobs.append(job)
+            self._warm_left += 1
+            self.pool.start(job, WARMUP_PRIORITY)
+        if not steps:
+            self._warmed()
+        return True
+
+    def _step_done(self, name, seconds, failed, thread):
+        self.report.add(name, seconds, failed)
+        self.report.thread = thread
+        self._warm_left -= 1
+        if self._warm_left == 0:
+            self._warmed()
+
+    def _warmed(self):
+        self._watch.stop()
+        self._warm_jobs = []
+        self.warming = False
+        if self.pending == 0 and not self.timer.isActive():  # else a result on its way
+            self.model.defer = False
+        self.warmed.emit(self.report)
 
     def _on_model(self, what):
         if what in ("time", "computed"):
             return
-        if self.model.compute_seconds >= self.slow_seconds:
+        if self.warming or self.model.compute_seconds >= self.slow_seconds:
             self.model.defer = True
             self.timer.start()  # restarts: one job once the edits pause
 
     def _start(self):
         version, compute = self.model.job()
+        if self.warming:  # its frames too, so that drawing it compiles nothing here
+            compute = with_frames(compute)
         self.pending += 1
-        self.pool.start(_Job(version, compute, self._done))
+        self.pool.start(_Job(version, compute, self._done), MORPH_PRIORITY)
 
     def _finished(self, version, result):
         self.pending -= 1
-        if self.model.set_result(version, result):
+        if self.model.set_result(version, result) and not self.warming:
             self.model.defer = False
 
     def certify(self, morph) -> bool:
@@ -151,9 +228,21 @@ class Recomputer(QObject):
             self.model.notify_certified()
 
     def wait(self, ms: int = 5000) -> bool:
-        """Block until queued jobs are done (for tests and headless use)."""
+        """Block until queued jobs are done (for tests and headless use); whether they are.
+
+        A morph waiting for the edits to pause starts now; results are
+        delivered in between, and the jobs they start (the certificate of a
+        new morph) are waited for too, each round for at most ``ms`` (-1: no
+        limit).
+        """
         from PySide6.QtCore import QCoreApplication
 
-        done = self.pool.waitForDone(ms) and self.certificates.waitForDone(ms)
-        QCoreApplication.processEvents()  # deliver their results
-        return done
+        while True:
+            if self.timer.isActive():
+                self.timer.stop()
+                self._start()
+            done = self.pool.waitForDone(ms) and self.certificates.waitForDone(ms)
+            QCoreApplication.processEvents()  # deliver their results
+            busy = self.warming or self.pending or self._certifying is not None
+            if not done or not (busy or self.timer.isActive()):
+                return done
