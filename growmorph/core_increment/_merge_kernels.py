@@ -22,7 +22,17 @@ import numpy as np
 
 from .._jit import kernel
 
-__all__ = ["part_times_compiled", "stack_pieces_compiled"]
+__all__ = ["BLOCK", "KIND", "KNOTS", "NUMBER", "PIECE_COLUMNS", "POINTS_AT", "RADII_AT", "ROWS",
+           "RUN", "VANISHING", "part_times_compiled", "stack_pieces_compiled"]
+
+#: The columns of :func:`stack_pieces`' piece table, one row per piece in ring
+#: order: its kind (:data:`RUN` of fixed core vertices or a part's
+#: :data:`BLOCK`), the run's or the block's number, and for a block its paths,
+#: its knots per path, where its points and its radii (-1: none) start in the
+#: flattened inputs, and whether it vanishes.
+KIND, NUMBER, ROWS, KNOTS, POINTS_AT, RADII_AT, VANISHING = range(7)
+PIECE_COLUMNS = 7
+RUN, BLOCK = 0, 1
 
 
 def part_times(points, counts, radii, has_radii, arc, vanish, lo, hi):
@@ -92,8 +102,8 @@ def part_times(points, counts, radii, has_radii, arc, vanish, lo, hi):
 part_times_compiled = kernel(part_times)
 
 
-def stack_pieces(core, fixed_ids, fixed_start, blocks, block_points, block_radii, counts,
-                 arc, k_max):
+def stack_pieces(core, fixed_ids, fixed_start, pieces, windows, block_points, block_radii,
+                 counts, arc, k_max):
     """(times (M, K), points (M, K, 2), counts (M,)) of a ring's pieces, in order.
 
     Parameters
@@ -101,11 +111,10 @@ def stack_pieces(core, fixed_ids, fixed_start, blocks, block_points, block_radii
     core : (N, 2) float64
     fixed_ids, fixed_start : (F,) and (R + 1,) int64
         Run ``r`` of fixed vertices is ``core[fixed_ids[fixed_start[r]:fixed_start[r + 1]]]``.
-    blocks : (B, 9) float64
-        Per piece in ring order: is a block (else a run), the run's or the
-        block's number, its paths, its knots per path ``K_b``, where its
-        points start in ``block_points``, where its radii start in
-        ``block_radii`` (-1: none), vanishing, and its window ``lo, hi``.
+    pieces : (B, PIECE_COLUMNS) int64
+        Per piece in ring order, the columns :data:`KIND` ... :data:`VANISHING`.
+    windows : (B, 2) float64
+        A block's time window ``lo, hi`` (not read for a run).
     block_points : (S, 2) float64
         Each block's ``(n, K_b, 2)`` points, flattened, one after the other.
     block_radii : (S',) float64
@@ -116,20 +125,20 @@ def stack_pieces(core, fixed_ids, fixed_start, blocks, block_points, block_radii
         At least 2 and every ``K_b``.
     """
     m = 0
-    for b in range(blocks.shape[0]):
-        if blocks[b, 0] > 0:
-            m += int(blocks[b, 2])
+    for b in range(pieces.shape[0]):
+        if pieces[b, KIND] == BLOCK:
+            m += pieces[b, ROWS]
         else:
-            r = int(blocks[b, 1])
+            r = pieces[b, NUMBER]
             m += fixed_start[r + 1] - fixed_start[r]
     times = np.empty((m, k_max))
     points = np.empty((m, k_max, 2))
     out_counts = np.empty(m, np.int64)
     row = 0
     count_at = 0
-    for b in range(blocks.shape[0]):
-        if blocks[b, 0] == 0:  # fixed vertices: two equal knots, repeated
-            r = int(blocks[b, 1])
+    for b in range(pieces.shape[0]):
+        if pieces[b, KIND] == RUN:  # fixed vertices: two equal knots, repeated
+            r = pieces[b, NUMBER]
             for j in range(fixed_start[r], fixed_start[r + 1]):
                 v = fixed_ids[j]
                 times[row, 0] = 0.0
@@ -141,15 +150,15 @@ def stack_pieces(core, fixed_ids, fixed_start, blocks, block_points, block_radii
                 out_counts[row] = 2
                 row += 1
             continue
-        n, kk, at = int(blocks[b, 2]), int(blocks[b, 3]), int(blocks[b, 4])
+        n, kk, at = pieces[b, ROWS], pieces[b, KNOTS], pieces[b, POINTS_AT]
         pts = block_points[at:at + n * kk].reshape((n, kk, 2))
-        has_radii = blocks[b, 5] >= 0
+        has_radii = pieces[b, RADII_AT] >= 0
         radii = np.zeros((0, 0))
         if has_radii:
-            at_r = int(blocks[b, 5])
+            at_r = pieces[b, RADII_AT]
             radii = block_radii[at_r:at_r + n * kk].reshape((n, kk))
         t, p = part_times_compiled(pts, counts[count_at:count_at + n], radii, has_radii, arc,
-                                   blocks[b, 6] > 0, blocks[b, 7], blocks[b, 8])
+                                   pieces[b, VANISHING] > 0, windows[b, 0], windows[b, 1])
         for i in range(n):
             for q in range(k_max):
                 s = min(q, kk - 1)  # padding repeats the last slot

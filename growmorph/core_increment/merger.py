@@ -29,7 +29,7 @@ import numpy as np
 
 from ..errors import check_choice
 from ..paths import VertexPaths
-from ._merge_kernels import part_times_compiled, stack_pieces_compiled
+from ._merge_kernels import BLOCK, PIECE_COLUMNS, RUN, part_times_compiled, stack_pieces_compiled
 from .decomposition import VANISH, Decomposition
 from .growing import GrowthPaths
 
@@ -74,9 +74,9 @@ def merge(dec: Decomposition, growth: dict, timing: str = "steps",
     check_choice("timing", timing, TIMINGS)
     check_choice("schedule", schedule, SCHEDULES)
     parts = [p for p in dec.parts if p.id in growth]
-    windows = {VANISH: (0.0, 1.0), "grow": (0.0, 1.0)}
+    window_of = {VANISH: (0.0, 1.0), "grow": (0.0, 1.0)}
     if schedule == "sequential" and len({p.kind for p in parts}) == 2:
-        windows = {VANISH: (0.0, 0.5), "grow": (0.5, 1.0)}
+        window_of = {VANISH: (0.0, 0.5), "grow": (0.5, 1.0)}
     core = dec.core
     n = len(core)
     covered = np.zeros(n, bool)  # core vertices strictly inside a contact chain
@@ -96,13 +96,14 @@ def merge(dec: Decomposition, growth: dict, timing: str = "steps",
     else:
         first = int(np.flatnonzero(~covered)[0])
     fixed, fixed_start = [], [0]  # runs of fixed core vertices
-    pieces = []  # in ring order: (0, run, ...) or (1, block, n, K, ...), see stack_pieces
+    pieces, windows = [], []  # in ring order: runs and blocks (stack_pieces' table)
     blocks = []
     at = [0, 0]  # where the next block's points and radii start, flattened
 
     def flush():
         if len(fixed) > fixed_start[-1]:
-            pieces.append((0.0, len(fixed_start) - 1, 0, 0, 0, 0, 0, 0, 0))
+            pieces.append((RUN, len(fixed_start) - 1, 0, 0, 0, 0, 0))
+            windows.append((0.0, 0.0))
             fixed_start.append(len(fixed))
 
     i = first
@@ -116,9 +117,9 @@ def merge(dec: Decomposition, growth: dict, timing: str = "steps",
             if len(g):
                 flush()
                 rows, knots = g.points.shape[:2]
-                pieces.append((1.0, len(blocks), rows, knots, at[0],
-                               -1 if g.radii is None else at[1], p.kind == VANISH,
-                               *windows[p.kind]))
+                pieces.append((BLOCK, len(blocks), rows, knots, at[0],
+                               -1 if g.radii is None else at[1], p.kind == VANISH))
+                windows.append(window_of[p.kind])
                 at[0] += rows * knots
                 at[1] += 0 if g.radii is None else rows * knots
                 blocks.append(g)
@@ -132,22 +133,23 @@ def merge(dec: Decomposition, growth: dict, timing: str = "steps",
         if i == first:
             break
     flush()
-    return _stack(core, fixed, fixed_start, pieces, blocks, timing)
+    return _stack(core, fixed, fixed_start, pieces, windows, blocks, timing)
 
 
-def _stack(core, fixed, fixed_start, pieces, blocks, timing) -> VertexPaths:
+def _stack(core, fixed, fixed_start, pieces, windows, blocks, timing) -> VertexPaths:
     """One VertexPaths from the pieces of the ring, padded once (:mod:`._merge_kernels`).
 
-    ``pieces`` are the rows of :func:`._merge_kernels.stack_pieces`'s table,
-    ``blocks`` the parts' GrowthPaths they number.
+    ``pieces`` and ``windows`` are the rows of :func:`._merge_kernels.stack_pieces`'s
+    tables, ``blocks`` the parts' GrowthPaths they number.
     """
-    table = np.array(pieces, dtype=np.float64).reshape(-1, 9)
     flat = [g.points.reshape(-1, 2) for g in blocks]
     radii = [g.radii.ravel() for g in blocks if g.radii is not None]
     k = max([2] + [g.points.shape[1] for g in blocks])
     times, points, counts = stack_pieces_compiled(
         np.ascontiguousarray(core, dtype=np.float64), np.array(fixed, dtype=np.int64),
-        np.array(fixed_start, dtype=np.int64), table,
+        np.array(fixed_start, dtype=np.int64),
+        np.array(pieces, dtype=np.int64).reshape(-1, PIECE_COLUMNS),
+        np.array(windows, dtype=np.float64).reshape(-1, 2),
         np.concatenate(flat) if flat else np.zeros((0, 2)),
         np.concatenate(radii) if radii else np.zeros(0),
         np.concatenate([g.counts for g in blocks]).astype(np.int64) if blocks

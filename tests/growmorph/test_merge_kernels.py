@@ -5,7 +5,13 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from growmorph.core_increment._merge_kernels import part_times_compiled, stack_pieces_compiled
+from growmorph.core_increment._merge_kernels import (
+    BLOCK,
+    PIECE_COLUMNS,
+    RUN,
+    part_times_compiled,
+    stack_pieces_compiled,
+)
 from growmorph.core_increment.growing import GrowthPaths
 from growmorph.core_increment.merger import block_times
 
@@ -121,17 +127,19 @@ def numpy_stack(pieces):
 def test_stacked_pieces_like_numpy(blocks, seed, timing):
     rng = np.random.default_rng(seed)
     core = rng.normal(size=(12, 2))
-    fixed, fixed_start, table, old = [], [0], [], []
+    fixed, fixed_start, table, windows, old = [], [0], [], [], []
     at = at_r = 0
     for b, g in enumerate(blocks):
         run = rng.integers(0, 12, rng.integers(1, 4)).tolist()
         fixed += run
         fixed_start.append(len(fixed))
-        table.append((0, b, 0, 0, 0, 0, 0, 0, 0))
+        table.append((RUN, b, 0, 0, 0, 0, 0))
+        windows.append((0.0, 0.0))
         old.append((None, core[run], None))
         vanish, window = bool(rng.integers(2)), WINDOWS[rng.integers(len(WINDOWS))]
         n, k = g.points.shape[:2]
-        table.append((1, b, n, k, at, at_r if g.radii is not None else -1, vanish, *window))
+        table.append((BLOCK, b, n, k, at, at_r if g.radii is not None else -1, vanish))
+        windows.append(window)
         old.append(numpy_block_times(g, timing, vanish, window))
         at += n * k
         at_r += n * k if g.radii is not None else 0
@@ -140,7 +148,8 @@ def test_stacked_pieces_like_numpy(blocks, seed, timing):
     k = max([2] + [g.points.shape[1] for g in blocks])
     got = stack_pieces_compiled(
         core, np.array(fixed, np.int64), np.array(fixed_start, np.int64),
-        np.array(table, np.float64).reshape(-1, 9),
+        np.array(table, np.int64).reshape(-1, PIECE_COLUMNS),
+        np.array(windows, np.float64).reshape(-1, 2),
         np.concatenate(flat) if flat else np.zeros((0, 2)),
         np.concatenate(radii) if radii else np.zeros(0),
         np.concatenate([g.counts for g in blocks]) if blocks else np.zeros(0, np.int64),
