@@ -3,9 +3,10 @@
 import functools
 import inspect
 
+from ._local_origin import common_offset, local_core, to_local, to_world
 from .baselines import arap, edge_angle, linear, merging, sederberg
 from .core_increment import core_increment
-from .errors import InvalidOptionError
+from .errors import GrowmorphError, InvalidOptionError
 from .morphs import Morph
 
 __all__ = ["DEFAULT_METHOD", "METHODS", "morph"]
@@ -72,6 +73,14 @@ def morph(source, target, method: str = DEFAULT_METHOD, **options) -> Morph:
     Morph
         ``m.at(t)`` is ``(M, 2)``, ``m.frames(21)`` is ``(21, M, 2)``.
 
+    Notes
+    -----
+    Shapes far from the origin compared with their size are morphed near
+    it and the morph is translated back (:mod:`growmorph._local_origin`):
+    by a multiple of a power of two, so that both translations are exact on
+    the inputs, and the first and last frames are the input vertices bit
+    for bit. Shapes near the origin are morphed as they are.
+
     Examples
     --------
     >>> import growmorph
@@ -94,4 +103,18 @@ def morph(source, target, method: str = DEFAULT_METHOD, **options) -> Morph:
         raise InvalidOptionError(
             f"method {method!r}: unknown option {unknown[0]!r}; it takes "
             + (", ".join(takes) if takes else "no options"))
-    return fn(source, target, method=method, **options)
+    offset = common_offset(source, target)
+    if offset is None:
+        return fn(source, target, method=method, **options)
+    local_options = options
+    if "core" in options:
+        local_options = {**options, "core": local_core(options["core"], offset)}
+    try:
+        local = fn(to_local(source, offset), to_local(target, offset), method=method,
+                   **local_options)
+    except GrowmorphError:
+        # done again where the shapes are, so that the error names the caller's coordinates
+        local = None
+    world = None if local is None else to_world(local, offset, options)
+    # None: a morph holding what the translation back does not know; computed as before
+    return fn(source, target, method=method, **options) if world is None else world

@@ -51,6 +51,17 @@ version took 4-19 ms for the search alone on the same morphs). The knot
 search is one binary search per query, and a contact seen by two pieces is
 tested once.
 
+The two halves are independent, and both release the GIL (the kernels are
+compiled ``nogil``, shapely's vectorised calls drop it around GEOS): on two
+cores a helper thread runs the exact search while the calling thread tests
+the sampled frames, in chunks taken in time order, and the helper joins in
+when its search is done (:mod:`growmorph._first_failure`). Frames at or
+after the first crossing, or after an invalid frame already found, are not
+tested: a morph that goes wrong early costs little, on one thread too. The
+verdict is the one a single thread gives (the same on the 720 morphs of the
+dev corpora, and tests pin it); handing work to the helper costs about 0.1
+ms, so morphs under about 250 vertices stay on one thread.
+
 Three ways to go further were measured and left: sampling GEOS only near
 contacts found by the exact search covers most frames of growth morphs
 anyway (stacked vertices that agree only to rounding, which GEOS does see,
@@ -428,7 +439,7 @@ def _endpoint_mismatch(morph):
             continue
         want = shapely.make_valid(Polygon(shape))
         got = shapely.make_valid(Polygon(ring))  # what a frame fills (spikes drop out)
-        if got.symmetric_difference(want).area > tol.relative * max(want.area, TINY):
+        if got.symmetric_difference(want).area > _area_slack(want, shape):
             return mismatch
     return None, ""
 
@@ -436,7 +447,8 @@ def _endpoint_mismatch(morph):
 def _traces(ring, shape) -> bool:
     """Whether ``ring`` runs along ``shape`` exactly: its vertices in order, in the same
     direction, and every other vertex of ``ring`` on the edge of ``shape`` it lies between
-    (within ``tol.length`` of the shape's size), moving forward.
+    (within ``tol.length`` of the shape's size, or :func:`_rounding` far from the origin),
+    moving forward.
 
     The usual endpoint of a morph is its input with vertices added on its
     edges; this recognises it without an overlay, in one walk around the
@@ -445,7 +457,22 @@ def _traces(ring, shape) -> bool:
     """
     shape = np.ascontiguousarray(shape, dtype=np.float64)
     return bool(traces_compiled(np.ascontiguousarray(ring, dtype=np.float64), shape,
-                       tol.length * scale_of(shape)))
+                                max(tol.length * scale_of(shape), _rounding(shape))))
+
+
+def _rounding(points) -> float:
+    """How far off an input edge a vertex that a morph put on it may round: four ulps
+    of the largest coordinate. Below the size-relative tolerances near the origin, it is
+    what counts for shapes far from it (a glyph of size 100 at 1e9: 5e-7 against
+    ``tol.length * size = 1e-10``)."""
+    points = np.asarray(points, dtype=np.float64)
+    return 4.0 * float(np.spacing(np.abs(points).max())) if points.size else 0.0
+
+
+def _area_slack(want, points) -> float:
+    """The area by which an endpoint frame may differ from the input region ``want``:
+    ``tol.relative`` of it, plus its outline swept by :func:`_rounding`."""
+    return tol.relative * max(want.area, TINY) + want.length * _rounding(points)
 
 
 def _rings_endpoint_mismatch(morph):
@@ -464,7 +491,7 @@ def _rings_endpoint_mismatch(morph):
         want = shapely.make_valid(even_odd_geometry(
             [r for r in (open_ring(points[lo:hi]) for lo, hi in slices) if r is not None]))
         got = shapely.make_valid(morph.geometry(t))
-        if got.symmetric_difference(want).area > tol.relative * max(want.area, TINY):
+        if got.symmetric_difference(want).area > _area_slack(want, points):
             return t, f"the frame at t = {t:g} is not the input shape"
     return None, ""
 
