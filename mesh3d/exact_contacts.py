@@ -18,7 +18,7 @@ faces more than needed.
 import numpy as np
 
 from .errors import OverlayError
-from .mesh import unique_edges
+from .mesh import fan_triangles, unique_edges
 from .overlay import SNAP_UV, _bary_in, _snap_vertices
 from .parametrization import flipped_faces
 
@@ -124,25 +124,14 @@ def split_at_points(V2, uv2, F2, origin, ci, cw, F, pts, near):
     nxt = n + len(e)
     for fi in np.nonzero(is_split[eoh].any(axis=1))[0].tolist():
         f = F_out[fi]
-        split = [c for c in range(3) if (f[c], f[(c + 1) % 3]) in chain]
-        if len(split) == 1:
-            c = split[0]
-            ring = [f[c]] + chain[(f[c], f[(c + 1) % 3])] + [f[(c + 1) % 3]]
-            apex = f[(c + 2) % 3]
-            tris = [(ring[i], ring[i + 1], apex) for i in range(len(ring) - 1)]
-        else:
-            ring = []
-            for c in range(3):
-                ring.append(f[c])
-                ring += chain.get((f[c], f[(c + 1) % 3]), [])
-            z = nxt
+        tris, centred = fan_triangles(f, chain, nxt)
+        if centred:
             nxt += 1
             new_uv.append(uv2[f].mean(axis=0)[None])
             new_V.append(V2[f].mean(axis=0)[None])
             cf = np.repeat(F[origin[fi]][None], 3, axis=0)
             new_ci.append(cf[:1])
             new_cw.append(_bary_in(ci[f], cw[f], cf).mean(axis=0)[None])
-            tris = [(ring[i], ring[(i + 1) % len(ring)], z) for i in range(len(ring))]
         F_out[fi] = tris[0]
         F_out += tris[1:]
         orig_out += [orig_out[fi]] * (len(tris) - 1)

@@ -27,7 +27,7 @@ from growmorph.tolerance import TINY, tol
 from .errors import InvalidMeshError
 
 __all__ = ["DiscMesh", "as_arrays", "boundary_loop", "check_disc", "check_mesh",
-           "euler_characteristic", "unique_edges"]
+           "euler_characteristic", "fan_triangles", "unique_edges"]
 
 _SHOW = 5  # how many offending items a message lists
 
@@ -153,6 +153,29 @@ def unique_edges(faces):
     else:
         edges, inv = np.unique(he, axis=0, return_inverse=True)
     return edges, inv.reshape(faces.shape)
+
+
+def fan_triangles(face, inserted, centre):
+    """The triangles that replace ``face`` once vertices are inserted on its edges.
+
+    ``inserted[(u, w)]`` lists the new vertices on the directed edge ``u -> w``
+    in order from ``u``. With one split edge the face becomes a fan from the
+    opposite corner; with two or three, a fan around ``centre``, the id of a
+    new vertex inside the face (its centroid) that the caller makes. Both keep
+    the face's orientation. Returns the triangles and whether ``centre`` is used.
+    """
+    f = list(face)
+    split = [c for c in range(3) if (f[c], f[(c + 1) % 3]) in inserted]
+    if len(split) == 1:
+        c = split[0]
+        ring = [f[c]] + list(inserted[(f[c], f[(c + 1) % 3])]) + [f[(c + 1) % 3]]
+        apex = f[(c + 2) % 3]
+        return [(ring[i], ring[i + 1], apex) for i in range(len(ring) - 1)], False
+    ring = []
+    for c in range(3):
+        ring.append(f[c])
+        ring += inserted.get((f[c], f[(c + 1) % 3]), [])
+    return [(ring[i], ring[(i + 1) % len(ring)], centre) for i in range(len(ring))], True
 
 
 def euler_characteristic(faces, n_vertices=None) -> int:

@@ -55,7 +55,7 @@ import numpy as np
 from growmorph.errors import check_choice
 
 from .errors import InvalidMeshError, OverlayError
-from .mesh import check_disc, unique_edges
+from .mesh import check_disc, fan_triangles, unique_edges
 from .parametrization import WEIGHTS, _solve, align_boundaries, boundary_fractions, signed_areas
 from .predicates import CCW_ERRBOUND_A as _BOUND
 from .predicates import orient, orient2d, orient2d_xy
@@ -1199,29 +1199,19 @@ def _split_boundary(V, F, loop, own, inserts):
     # faces: a fan on one split edge, a centroid fan on two or three
     F2 = F.tolist()
     origin = list(range(len(F)))
-    touched = {}  # face -> its corners c whose edge c -> c + 1 is split, faces in order
+    touched = {}  # the faces with a split edge, in order
     if new_ids:
         split = np.array([u * n + w for u, w in new_ids], np.int64)
         he = (F * n + np.roll(F, -1, axis=1)).ravel()
         for h in np.nonzero(np.isin(he, split))[0].tolist():
             touched.setdefault(h // 3, []).append(h % 3)
-    for fi, cs in touched.items():
+    for fi in touched:
         f = F2[fi]
-        if len(cs) == 1:
-            c = cs[0]
-            chain = [f[c]] + new_ids[(f[c], f[(c + 1) % 3])] + [f[(c + 1) % 3]]
-            apex = f[(c + 2) % 3]
-            tris = [(chain[i], chain[i + 1], apex) for i in range(len(chain) - 1)]
-        else:
-            ring = []
-            for c in range(3):
-                ring.append(f[c])
-                ring += new_ids.get((f[c], f[(c + 1) % 3]), [])
-            z = n + len(pts)
+        tris, centred = fan_triangles(f, new_ids, n + len(pts))
+        if centred:
             pts.append(V[list(f)].mean(axis=0))
             comb_ids.append(tuple(f))
             comb_w.append((1 / 3, 1 / 3, 1 / 3))
-            tris = [(ring[i], ring[(i + 1) % len(ring)], z) for i in range(len(ring))]
         F2[fi] = tris[0]
         for t in tris[1:]:
             F2.append(t)
