@@ -123,3 +123,85 @@ def _morphs():
 def test_the_certificate_is_the_same_on_one_thread_and_two(frames):
     for m in _morphs():
         assert growmorph.validity(m, frames, threads=1) == growmorph.validity(m, frames, threads=2)
+
+
+def test_a_failure_at_the_bound_itself_does_not_count_and_its_chunk_is_not_tested():
+    calls = []
+    bound = float(TS[50])  # the first time of the third chunk of 25
+    got = first_failure(failing_at([50], calls), TS, lambda: bound, chunk=25, threads=1)
+    assert got == (bound, None, None)
+    assert [start for start, _ in calls] == [TS[0], TS[25]]
+    assert first_failure(failing_at([49], calls), TS, lambda: bound, chunk=25,
+                         threads=2) == (bound, 49, "frame 49")
+
+
+def test_a_chunk_of_no_times_is_one_time():
+    calls = []
+    first_failure(failing_at([], calls), TS[:5], lambda: None, chunk=0, threads=1)
+    assert [n for _, n in calls] == [1] * 5
+
+
+def where_it_runs(threads, cores, monkeypatch, side=True, n=None):
+    """The threads that ran the side job and the chunks, with ``cores`` usable cores."""
+    monkeypatch.setattr(_first_failure, "usable_cores", lambda: cores)
+    seen = {"side": set(), "test": set()}
+    barrier = threading.Barrier(2, timeout=5)
+
+    def test(ts):
+        seen["test"].add(threading.current_thread().name)
+        if len(seen["test"]) < 2 and threads != 1 and cores > 1:
+            try:  # hold the first chunk until the other thread takes one, if there is one
+                barrier.wait(timeout=0.5)
+            except threading.BrokenBarrierError:
+                pass
+        return None, None
+
+    def side_job():
+        seen["side"].add(threading.current_thread().name)
+
+    first_failure(test, TS if n is None else TS[:n], side_job if side else None, chunk=10,
+                  threads=threads)
+    return seen
+
+
+def test_the_helper_thread_is_used_only_with_two_cores_and_work_to_share(monkeypatch):
+    main = threading.main_thread().name
+    assert where_it_runs(1, 4, monkeypatch) == {"side": {main}, "test": {main}}
+    assert where_it_runs(None, 1, monkeypatch) == {"side": {main}, "test": {main}}
+    two = where_it_runs(None, 2, monkeypatch)
+    assert two["side"] != {main} and len(two["test"]) == 2
+    assert all(name.startswith("growmorph-certificate") for name in two["side"])
+    # no side job: the helper shares the chunks, unless there is only one
+    assert len(where_it_runs(2, 2, monkeypatch, side=False)["test"]) == 2
+    assert where_it_runs(2, 2, monkeypatch, side=False, n=10)["test"] == {main}
+
+
+def test_one_helper_serves_every_call_of_a_process():
+    assert _first_failure._helper() is _first_failure._helper()
+    assert _first_failure._helper()._max_workers == 1
+
+
+def test_usable_cores_without_affinity_falls_back_on_the_cpu_count(monkeypatch):
+    monkeypatch.delattr(_first_failure.os, "sched_getaffinity", raising=False)
+    monkeypatch.setattr(_first_failure.os, "cpu_count", lambda: None)
+    assert _first_failure.usable_cores() == 1
+    monkeypatch.setattr(_first_failure.os, "cpu_count", lambda: 6)
+    assert _first_failure.usable_cores() == 6
+
+
+def test_a_failure_found_before_the_side_job_ends_is_dropped_at_or_after_its_bound():
+    import time
+
+    def slow_bound():
+        time.sleep(0.3)  # the calling thread tests every chunk meanwhile
+        return float(TS[50])
+
+    calls = []
+    got = first_failure(failing_at([50, 70], calls), TS, slow_bound, chunk=25, threads=2)
+    assert got == (float(TS[50]), None, None)
+    assert TS[50] in [start for start, _ in calls]  # frame 50 was tested, and did not count
+
+
+def test_a_side_job_goes_to_the_helper_even_when_the_frames_are_one_chunk(monkeypatch):
+    seen = where_it_runs(2, 2, monkeypatch, side=True, n=10)
+    assert seen["side"] and threading.main_thread().name not in seen["side"]
