@@ -111,18 +111,27 @@ def _morphs():
     """Morphs with and without crossings, touching frames, and several rings."""
     a, b = star(40, 0.5, 1.0), star(40, 0.4, 1.1, phase=0.3) + [0.2, 0.1]
     holed = Polygon(square(0, 0, 4), [square(1, 1, 1)])
-    yield growmorph.morph(a, b, method="linear")            # linear: crosses
+    rolled = np.roll(b, 23, axis=0)  # vertex k goes straight to vertex k + 23: it crosses
+    yield growmorph.PathMorph(a, rolled, growmorph.VertexPaths(
+        np.tile([0.0, 1.0], (len(a), 1)), np.stack([a, rolled], axis=1)), "linear")
     yield growmorph.morph(a, b, method="perimeter")         # touches the core
     yield growmorph.morph(a, b, method="geodesic")          # certified
     m = growmorph.morph(holed, shapely.affinity.translate(holed, 0.7, 0.3), method="auto")
     assert len(m.rings) > 1
     yield m
+    yield growmorph.PathMorph(a + 5.0, b, growmorph.morph(a, b).paths, "auto")  # frame 0: a
 
 
 @pytest.mark.parametrize("frames", [11, 201])
 def test_the_certificate_is_the_same_on_one_thread_and_two(frames):
+    verdicts = []
     for m in _morphs():
-        assert growmorph.validity(m, frames, threads=1) == growmorph.validity(m, frames, threads=2)
+        v = growmorph.validity(m, frames, threads=1)
+        assert growmorph.validity(m, frames, threads=2) == v
+        verdicts.append(v)
+    assert verdicts[-1].first_invalid_t == 0.0 and verdicts[-1].first_crossing_t is None
+    assert [v.certified for v in verdicts] == [False, False, True, True, False]
+    assert verdicts[0].reason == "crossing" and verdicts[1].first_crossing_t is not None
 
 
 def test_a_failure_at_the_bound_itself_does_not_count_and_its_chunk_is_not_tested():
