@@ -59,7 +59,7 @@ from .morphs import PathMorph
 from .paths import VertexPaths
 from .tolerance import bounding_box
 
-__all__ = ["common_offset", "local_core", "to_local", "to_world"]
+__all__ = ["common_offset", "local_core", "plane_array", "to_local", "to_world"]
 
 #: ``c = 0`` on an axis where the centre lies within ``FAR * q`` of the origin
 #: (module notes): at 4 the inputs are within ``c / 2`` of ``c`` with margin.
@@ -147,17 +147,32 @@ def common_offset(source, target):
     a, b = _coordinates(source), _coordinates(target)
     if a is None or b is None:
         return None
-    pts = np.concatenate([a, b])
-    if not np.isfinite(pts).all():
+    # Python floats from here: a handful of numpy scalar calls would cost more than the box
+    (x0, y0), (x1, y1) = (v.tolist() for v in bounding_box(np.concatenate([a, b])))
+    if not all(map(math.isfinite, (x0, y0, x1, y1))):  # NaN and inf reach the box
         return None
-    lo, hi = bounding_box(pts)
-    size = float(np.hypot(*(hi - lo)))
-    if not (np.isfinite(size) and size > 0):
+    size = math.hypot(x1 - x0, y1 - y0)
+    if not (math.isfinite(size) and size > 0):
         return None
     q = _power_of_two_at_least(size)
-    centre = lo / 2 + hi / 2  # halves first: no overflow near the largest floats
-    c = np.where(np.abs(centre) >= FAR * q, np.round(centre / q) * q, 0.0)
-    return None if not c.any() else c
+    # halves first: no overflow near the largest floats; round() ties to even, as np.round
+    c = [round(m / q) * q if abs(m) >= FAR * q else 0.0 for m in (x0 / 2 + x1 / 2,
+                                                               y0 / 2 + y1 / 2)]
+    return None if c == [0.0, 0.0] else np.array(c, dtype=np.float64)
+
+
+def plane_array(shape):
+    """``shape`` as an ``(N, 2)`` float64 array when it is a sequence of points (it is
+    read once, here, and the method takes the array as it would the sequence); a shapely
+    geometry, an array already, or what cannot be read as points goes on as it is (the
+    method says what is wrong with it)."""
+    if isinstance(shape, shapely.Geometry | np.ndarray):
+        return shape
+    try:
+        pts = np.asarray(shape, dtype=np.float64)
+    except (TypeError, ValueError):
+        return shape
+    return pts if pts.ndim == 2 and pts.shape[1] == 2 else shape
 
 
 def to_local(shape, c):

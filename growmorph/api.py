@@ -3,7 +3,7 @@
 import functools
 import inspect
 
-from ._local_origin import common_offset, local_core, to_local, to_world
+from ._local_origin import common_offset, local_core, plane_array, to_local, to_world
 from .baselines import arap, edge_angle, linear, merging, sederberg
 from .core_increment import core_increment
 from .errors import GrowmorphError, InvalidOptionError
@@ -103,6 +103,7 @@ def morph(source, target, method: str = DEFAULT_METHOD, **options) -> Morph:
         raise InvalidOptionError(
             f"method {method!r}: unknown option {unknown[0]!r}; it takes "
             + (", ".join(takes) if takes else "no options"))
+    source, target = plane_array(source), plane_array(target)
     offset = common_offset(source, target)
     if offset is None:
         return fn(source, target, method=method, **options)
