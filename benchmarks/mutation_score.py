@@ -113,7 +113,8 @@ def narrowed_config(text: str, module: str, tests, timeout_multiplier=None) -> s
     """
     block = (
         "[tool.mutmut]\n"
-        'source_paths = ["growmorph"]\n'
+        # both packages: a mesh3d module's tests import growmorph's errors too
+        'source_paths = ["growmorph", "mesh3d"]\n'
         f'only_mutate = ["{module}"]\n'
         f"pytest_add_cli_args_test_selection = {json.dumps(expand_tests(tests))}\n"
         'pytest_add_cli_args = ["-p", "no:randomly", "-x", "-q"]\n'

@@ -38,11 +38,12 @@ simple and clear of the others; a crossing it already has when it opens is
 seen by the sampled frames, not by the exact search.
 
 Where the time goes (default morphs of the dev corpus, 400-550 vertices,
-about 5-7 ms in all): the exact search 1-4 ms (20 000-50 000 box pairs and
+about 5-7 ms of work in all, 3.5-5.5 ms of wall time on two cores, see
+below): the exact search 1-4 ms (20 000-50 000 box pairs and
 3 000-14 000 contact roots per morph, most of them vertices that meet an
 edge's end at a knot: stacked vertices parting, or born at one point, which
 are contacts but no crossings), GEOS's simplicity test of the 199 sampled
-frames 1-2 ms (building the rings a sixth of it), evaluating the frames and
+frames 1-4 ms (building the rings a sixth of it), evaluating the frames and
 the endpoint test a few tenths. The search, the knot simplification, the
 endpoint trace and the frames' repeats are compiled loops
 (:mod:`growmorph._certificate_kernels`): as numpy calls over the box pairs,
