@@ -1249,7 +1249,7 @@ def _bary_in(ids, w, corners, rows=None, corner_rows=None):
         # the same sums as (w * (ids == corner)).sum(), term by term
         bary[:, c] = (w0 * (i0 == col) + w1 * (i1 == col)) + w2 * (i2 == col)
     off = np.abs((bary[:, 0] + bary[:, 1]) + bary[:, 2] - 1.0)
-    if (off > 1e-9).any():
+    if not (off <= 1e-9).all():  # NaN weights are no point either
         raise OverlayError("overlay: a supermesh vertex is not on the face it maps to "
                            "(internal error)")
     return bary

@@ -195,7 +195,7 @@ def test_pentagon_fans_repeated(order):
     assert set(map(tuple, sm.uv.tolist())) <= set(map(tuple, mm.uv.tolist()))
 
 
-def testpoints_near_edges_rule():
+def test_points_near_edges_rule():
     # two triangles with the diagonal (0, 2); SNAP_UV is the reach
     uv = np.array([[0, 0], [1, 0], [1, 1], [0, 1.]])
     faces = np.array([[0, 1, 2], [0, 2, 3]])
@@ -210,6 +210,61 @@ def testpoints_near_edges_rule():
     got = sorted((tuple(edges[i].tolist()), int(j)) for i, j in zip(e, p))
     assert got == [((0, 1), 6), ((0, 2), 0), ((0, 2), 1)]
     np.testing.assert_allclose(np.sort(t), [0.25, 0.5, 0.5], atol=1e-15)
+
+
+def near_by_brute_force(uv, faces, pts):
+    """points_near_edges' rule over every (edge, point) pair: (edge row, point row) set."""
+    from mesh3d.mesh import unique_edges
+
+    edges, _ = unique_edges(faces)
+    out = set()
+    vertices = {tuple(q) for q in uv.tolist()}
+    for i, (u, w) in enumerate(edges.tolist()):
+        a, d = uv[u], uv[w] - uv[u]
+        length = np.hypot(*d)
+        for j, q in enumerate(pts):
+            r = q - a
+            t = (r @ d) / length ** 2
+            ends = min(np.hypot(*r), np.hypot(*(q - uv[w])))
+            if (abs(d[0] * r[1] - d[1] * r[0]) <= SNAP_UV * length and 0 < t < 1
+                    and ends > SNAP_UV and tuple(q.tolist()) not in vertices):
+                out.add((i, j))
+    return out
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 10**6), n=st.integers(3, 40), k=st.integers(0, 30))
+def test_points_near_edges_finds_what_a_search_of_every_pair_finds(seed, n, k):
+    from scipy.spatial import Delaunay
+
+    rng = np.random.default_rng(seed)
+    uv = rng.uniform(-1, 1, (n, 2)) * rng.choice([1e-3, 1.0, 1e3])
+    faces = Delaunay(uv).simplices
+    edges = np.unique(np.sort(np.vstack([faces[:, [0, 1]], faces[:, [1, 2]],
+                                         faces[:, [2, 0]]]), axis=1), axis=0)
+    # points on edges up to rounding, a little off them, vertices, and anywhere
+    pick = edges[rng.integers(0, len(edges), k)]
+    f = rng.uniform(0, 1, (k, 1))
+    on = uv[pick[:, 0]] * (1 - f) + uv[pick[:, 1]] * f
+    off = on + rng.normal(0, 1, (k, 2)) * rng.choice([0.0, 1e-14, 1e-12, 1e-6], (k, 1))
+    pts = np.vstack([on, off, uv[rng.integers(0, n, 3)], rng.uniform(-1, 1, (k, 2))])
+    got_edges, _, e, p, t = points_near_edges(uv, faces, pts)
+    assert set(zip(e.tolist(), p.tolist())) == near_by_brute_force(uv, faces, pts)
+    a, b = uv[got_edges[e, 0]], uv[got_edges[e, 1]]
+    np.testing.assert_allclose(a + t[:, None] * (b - a), pts[p], atol=1e-9 * np.abs(uv).max())
+
+
+def test_points_near_edges_of_nothing_is_nothing():
+    uv = np.array([[0, 0], [1, 0], [0, 1.]])
+    faces = np.array([[0, 1, 2]])
+    for pts in (np.empty((0, 2)), np.array([[0.5, 0.5]])):
+        for f in (faces, np.empty((0, 3), np.int64)):
+            edges, _, e, p, t = points_near_edges(uv, f, pts)
+            if len(pts) and len(f):
+                assert (len(e), len(p), len(t)) == (1, 1, 1)  # (0.5, 0.5) is on the edge 1-2
+                continue
+            assert e.shape == p.shape == t.shape == (0,)
+            assert e.dtype == p.dtype == np.int64 and t.dtype == np.float64
 
 
 def test_arguments_are_checked():
