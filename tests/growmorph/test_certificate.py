@@ -323,3 +323,31 @@ def test_the_meta_of_a_dropped_morph_says_why_it_has_no_certificate():
     assert meta.get("certified") is None and meta.get("part_methods")
     with pytest.raises(KeyError, match="the morph of this meta is gone"):
         meta["certified"]
+
+
+def endpoint_morph(frame0, shape):
+    """A morph at rest on ``frame0`` whose source is ``shape`` (only its endpoints matter)."""
+    frame0 = np.asarray(frame0, float)
+    vp = VertexPaths(np.tile([0.0, 1.0], (len(frame0), 1)), np.stack([frame0, frame0], axis=1))
+    return PathMorph(np.asarray(shape, float), frame0, vp, "linear")
+
+
+def test_an_endpoint_region_is_allowed_tol_relative_of_its_area_and_no_more():
+    # clockwise, so that the walk along the input does not recognise it: the regions are compared
+    shape = square(0, 0, 100.0)
+    for lift, ok in ((1e-7, True), (4e-7, False)):  # area 50 * lift; 1e-9 * 1e4 allowed
+        frame = shape[::-1].copy()
+        frame[1, 1] += lift  # (100, 100) up: a sliver of area 50 * lift
+        assert validity(endpoint_morph(frame, shape)).certified is ok
+
+
+def test_far_from_the_origin_an_endpoint_may_differ_by_the_rounding_of_its_coordinates():
+    off = 2.0 ** 30
+    shape = square(off, off, 100.0)
+    ulp = float(np.spacing(off))
+    frame = shape[::-1].copy()
+    frame[1, 1] += 2 * ulp  # two ulps up: an area of 100 * ulp, over 1e-9 of the square's
+    assert 50 * 2 * ulp > 1e-9 * 1e4
+    assert validity(endpoint_morph(frame, shape)).certified
+    frame[1, 1] += 1e4 * ulp  # far more than rounding
+    assert not validity(endpoint_morph(frame, shape)).certified
