@@ -110,11 +110,17 @@ def _coordinates(shape):
         return shapely.get_coordinates(shape)
     if isinstance(shape, shapely.Geometry):
         return None
+    pts = _points(shape)
+    return pts if pts is not None and len(pts) else None
+
+
+def _points(shape):
+    """``shape`` read as an ``(N, 2)`` float64 array, or None when it is none."""
     try:
         pts = np.asarray(shape, dtype=np.float64)
     except (TypeError, ValueError):
         return None
-    return pts if pts.ndim == 2 and pts.shape[1] == 2 and len(pts) else None
+    return pts if pts.ndim == 2 and pts.shape[1] == 2 else None
 
 
 def _power_of_two_at_least(size: float) -> float:
@@ -168,11 +174,8 @@ def plane_array(shape):
     method says what is wrong with it)."""
     if isinstance(shape, shapely.Geometry | np.ndarray):
         return shape
-    try:
-        pts = np.asarray(shape, dtype=np.float64)
-    except (TypeError, ValueError):
-        return shape
-    return pts if pts.ndim == 2 and pts.shape[1] == 2 else shape
+    pts = _points(shape)
+    return shape if pts is None else pts
 
 
 def to_local(shape, c):

@@ -89,7 +89,7 @@ from ._certificate_kernels import (
     traces_compiled,
 )
 from ._first_failure import first_failure
-from .geometry import crossing_frames
+from .geometry import crossing_frames, without_repeats
 from .tolerance import TINY, scale_of, tol
 
 #: Time slabs of the broad phase (more: smaller boxes, more of them).
@@ -361,7 +361,7 @@ def _ring_test(morph):
         ring = morph.at(float(ts[bad[0]]))
         if why := _not_finite(ring):
             return int(bad[0]), why
-        ring = ring[np.any(ring != np.roll(ring, 1, axis=0), axis=1)]
+        ring = without_repeats(ring)
         return int(bad[0]), explain_validity(Polygon(ring)) if len(ring) >= 3 else "collapsed"
 
     return test
@@ -431,7 +431,7 @@ def _endpoint_mismatch(morph):
         ring = np.asarray(morph.at(t))
         if why := _not_finite(ring):
             return t, f"the frame at t = {t:g} has {why}"
-        ring = ring[np.any(ring != np.roll(ring, 1, axis=0), axis=1)]
+        ring = without_repeats(ring)
         shape = np.asarray(shape, float)
         mismatch = (t, f"the frame at t = {t:g} is not the input shape")
         if len(ring) < 3:

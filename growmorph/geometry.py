@@ -23,7 +23,21 @@ __all__ = [
     "resample",
     "ring_polygon",
     "signed_area",
+    "without_repeats",
 ]
+
+
+def without_repeats(ring) -> np.ndarray:
+    """``ring`` (``(N, D)``) without the vertices equal to the one before them, the first
+    compared with the last (stacked growth vertices; a closing vertex); a float64 array.
+
+    Examples
+    --------
+    >>> without_repeats([[0, 0], [1, 0], [1, 0], [0, 1], [0, 0]]).tolist()
+    [[1.0, 0.0], [0.0, 1.0], [0.0, 0.0]]
+    """
+    r = np.asarray(ring, dtype=np.float64)
+    return r[np.any(r != np.roll(r, 1, axis=0), axis=1)]
 
 
 def signed_area(ring) -> float:

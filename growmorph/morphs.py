@@ -276,10 +276,10 @@ def open_ring(ring):
     or a segment, and counts as absent from the frame. The size is the
     ring's own, so a small ring of real shape is open.
     """
+    from .geometry import without_repeats
     from .tolerance import scale_of, tol
 
-    r = np.asarray(ring, dtype=np.float64)
-    r = r[np.any(r != np.roll(r, 1, axis=0), axis=1)]
+    r = without_repeats(ring)
     if len(r) < 3:
         return None
     size = scale_of(r)

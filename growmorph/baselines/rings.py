@@ -36,7 +36,7 @@ import shapely
 from shapely.geometry import Polygon
 
 from ..errors import GrowmorphError
-from ..geometry import pole, signed_area
+from ..geometry import pole, signed_area, without_repeats
 from ..morphs import Morph, PathMorph
 from ..paths import VertexPaths
 from ..shapes import stack_rings
@@ -286,8 +286,7 @@ def collapsed(ring) -> bool:
     flat counts as collapsed although rounding leaves it a sliver of area,
     while a small ring of any real shape does not.
     """
-    r = np.asarray(ring, dtype=np.float64)
-    r = r[np.any(r != np.roll(r, 1, axis=0), axis=1)]
+    r = without_repeats(ring)
     if len(np.unique(r, axis=0)) < 3:
         return True
     centred = r - r.mean(axis=0)
@@ -314,7 +313,7 @@ def first_invalid_time(morph, frames: int = 201):
         for lo, hi in morph.rings:
             r = frame[lo:hi]
             if not collapsed(r):
-                r = r[np.any(r != np.roll(r, 1, axis=0), axis=1)]
+                r = without_repeats(r)
                 parts.append(np.vstack([r, r[:1]]))
         lines.append(shapely.MultiLineString(parts) if parts else None)
     ok = np.array([line is None or bool(shapely.is_simple(line)) for line in lines])

@@ -432,3 +432,14 @@ def test_as_ring_of_one_point_or_of_one_repeated_point_names_the_count():
         with pytest.raises(InvalidShapeError, match=r"^shape: a polygon needs at least 3 "
                                                      r"distinct vertices, 1 provided$"):
             as_ring(pts)
+
+
+def test_without_repeats_drops_each_vertex_equal_to_the_one_before_it_cyclically():
+    from growmorph.geometry import without_repeats
+
+    ring = [[0, 0], [0, 0], [1, 0], [1, 1], [1, 1], [0, 1], [0, 0]]
+    assert without_repeats(ring).tolist() == [[1, 0], [1, 1], [0, 1], [0, 0]]
+    # equal coordinates in other places are no repeat: (1, 0) then (0, 1) swaps them
+    assert without_repeats([[1, 0], [0, 1], [1, 1]]).tolist() == [[1, 0], [0, 1], [1, 1]]
+    assert without_repeats([[2, 3]] * 4).tolist() == []
+    assert without_repeats(np.zeros((0, 2))).shape == (0, 2)
