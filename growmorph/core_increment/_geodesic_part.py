@@ -256,13 +256,8 @@ def part_graph(v, order, n_first, c0, chain, closed, spacing, spacing_share, den
     # C0: its vertices in the region, edges, wedges, arc length
     c0_idx = locate_compiled(v, order, c0)
     c0_agrees = nxt[c0_idx[0]] == c0_idx[1]
-    n0 = len(c0)
     ca, cb = c0[:-1].copy(), c0[1:].copy()
-    sigma0 = np.empty(n0)
-    sigma0[0] = 0.0
-    for j in range(n0 - 1):
-        s = np.hypot(cb[j, 0] - ca[j, 0], cb[j, 1] - ca[j, 1])
-        sigma0[j + 1] = s if j == 0 else sigma0[j] + s
+    sigma0 = arc_lengths_compiled(c0)
     vo, vi = w_out[c0_idx], w_in[c0_idx]
     # the reflex nodes and their straight feet
     nodes = np.flatnonzero(turn < -eps_area)

@@ -487,11 +487,14 @@ def test_in_wedge_by_signs_is_the_angles_verdict_next_to_the_sides(seed, off):
             *d[k], *o[k], *i[k]), (d[k], o[k], i[k])
 
 
-def test_in_wedge_of_zero_or_huge_directions_is_the_angles_verdict():
+def test_in_wedge_of_zero_or_huge_directions_is_the_array_codes_verdict():
+    # out of the range where products are safe the kernel goes by the angles: it must still
+    # say what the array code says (compared with it, not with the kernel's own fallback)
     e, n = (1.0, 0.0), (0.0, 1.0)
     for d in [(0.0, 0.0), (1e-200, 1e-200), (1e200, -1e200), (-1e-170, 3e-170), (np.nan, 1.0)]:
         for o, i in [(e, n), (n, e), ((1e-160, 0.0), (0.0, 1e160)), ((0.0, 0.0), e)]:
-            assert K.in_wedge_compiled(*d, *o, *i) == K.wedge_by_angles_compiled(*d, *o, *i)
+            want = bool(geo._Region._in_wedge(np.array(d), np.array(o), np.array(i)))
+            assert K.in_wedge_compiled(*d, *o, *i) == want, (d, o, i)
 
 
 @PROPERTY

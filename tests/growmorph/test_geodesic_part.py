@@ -376,9 +376,12 @@ def test_unwrap_known_answers():
     got = np.array([0.5, 0.9, 0.1, 0.3, 0.2, 0.95, 0.05])
     P.unwrap_compiled(got, 1.0)
     np.testing.assert_allclose(got, [0.5, 0.9, 1.1, 1.3, 1.2, 0.95, 1.05])
-    got = np.array([0.8, 0.29, 0.31])  # a drop of 0.51 is a lap, of 0.49 not
+    got = np.array([0.8, 0.29, 0.31])  # a drop of 0.51 is a lap
     P.unwrap_compiled(got, 1.0)
     np.testing.assert_allclose(got, [0.8, 1.29, 0.31 + 1.0])
+    got = np.array([0.8, 0.31])  # a drop of 0.49 is not
+    P.unwrap_compiled(got, 1.0)
+    np.testing.assert_allclose(got, [0.8, 0.31])
 
 
 @PROPERTY
