@@ -257,6 +257,14 @@ def test_the_default_method_is_the_librarys():
     assert args.method == getattr(growmorph.api, "DEFAULT_METHOD", "perimeter")
 
 
+def said(err: str) -> list:
+    """The lines of standard error but the one-time compile notice, which the first test in
+    a process to meet an uncompiled kernel prints, whichever test that is (random order)."""
+    from growmorph._jit import COMPILING
+
+    return [line for line in err.splitlines() if line != COMPILING]
+
+
 def test_a_morph_that_crosses_itself_is_warned_about(tmp_path, monkeypatch, capsys):
     import growmorph.cli as cli
 
@@ -269,7 +277,7 @@ def test_a_morph_that_crosses_itself_is_warned_about(tmp_path, monkeypatch, caps
 
     monkeypatch.setattr(cli, "morph", flagged)
     assert main(["morph", *map(str, HORNS), "-o", str(tmp_path / "m.svg"), "--frames", "3"]) == 0
-    err = capsys.readouterr().err.splitlines()
+    err = said(capsys.readouterr().err)
     assert err == ["growmorph: warning: the outline crosses itself first at t = 0.37; try "
                    "--method auto, --schedule sequential, or move the shapes"]
 
@@ -280,7 +288,7 @@ def test_a_morph_that_crosses_itself_is_warned_about(tmp_path, monkeypatch, caps
 
     monkeypatch.setattr(cli, "morph", certified)
     assert main(["morph", *map(str, HORNS), "-o", str(tmp_path / "m.svg"), "--frames", "3"]) == 0
-    assert capsys.readouterr().err == ""
+    assert said(capsys.readouterr().err) == []
 
 
 def test_the_decomposition_of_a_baseline_is_refused_before_any_work(tmp_path):
