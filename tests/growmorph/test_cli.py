@@ -305,7 +305,7 @@ def test_an_internal_error_is_one_line_that_says_it_is_a_bug(monkeypatch, capsys
 
     monkeypatch.setattr(cli, "morph", broken)
     assert main(["morph", *map(str, HORNS), "-o", str(tmp_path / "m.svg")]) == 1
-    err = capsys.readouterr().err
+    err = "\n".join(said(capsys.readouterr().err))
     assert err.startswith("growmorph: internal error: KeyError") and "--debug" in err
     with pytest.raises(KeyError):
         main(["--debug", "morph", *map(str, HORNS), "-o", str(tmp_path / "m.svg")])
