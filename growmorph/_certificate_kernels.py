@@ -26,7 +26,7 @@ import math
 
 import numpy as np
 
-from ._counting_sort import bucket_order_compiled
+from ._counting_sort import bucket_order_compiled, float_order_compiled
 from ._jit import kernel
 from .tolerance import TINY
 
@@ -169,15 +169,22 @@ cross_compiled = kernel(cross)
 
 def proper(px, py, qx, qy, ax, ay, bx, by, eps):
     """Whether segments p-q and a-b cross properly (each one's ends strictly on
-    both sides of the other's line, by more than ``eps`` times its length)."""
+    both sides of the other's line, by more than ``eps`` times its length).
+
+    The sides' signs first: ends on one side (or on the line) fail for any
+    margin, and most pairs fail there, before the two lengths are taken.
+    """
     d1x, d1y = qx - px, qy - py
     d2x, d2y = bx - ax, by - ay
-    ea = eps * np.hypot(d1x, d1y)
-    eb = eps * np.hypot(d2x, d2y)
     o1 = cross_compiled(d1x, d1y, ax - px, ay - py)
     o2 = cross_compiled(d1x, d1y, bx - px, by - py)
     o3 = cross_compiled(d2x, d2y, px - ax, py - ay)
     o4 = cross_compiled(d2x, d2y, qx - ax, qy - ay)
+    if not (((o1 > 0 and o2 < 0) or (o1 < 0 and o2 > 0))
+            and ((o3 > 0 and o4 < 0) or (o3 < 0 and o4 > 0))):
+        return False
+    ea = eps * np.hypot(d1x, d1y)
+    eb = eps * np.hypot(d2x, d2y)
     return (((o1 > ea and o2 < -ea) or (o1 < -ea and o2 > ea))
             and ((o3 > eb and o4 < -eb) or (o3 < -eb and o4 > eb)))
 
@@ -233,248 +240,249 @@ def contacts(q0x, q0y, q1x, q1y, a0x, a0y, a1x, a1y, b0x, b0y, b1x, b1y, eps, sc
 contacts_compiled = kernel(contacts)
 
 
-def starts_within(mine, start, strict):
-    """``[first, last)`` of the boxes whose left side (``start``, sorted) lies in the x
-    range of each of ``mine`` (sorted by left side too); strictly right of its
-    left side when ``strict``. Where the range starts only moves forward."""
-    count = len(start)
-    first = np.empty(len(mine), np.int64)
-    last = np.empty(len(mine), np.int64)
-    f = 0
-    for o in range(len(mine)):
-        x0 = mine[o, 0]
-        while f < count and (start[f] <= x0 if strict else start[f] < x0):
-            f += 1
-        q = f
-        while q < count and start[q] <= mine[o, 2]:
-            q += 1
-        first[o] = f
-        last[o] = q
-    return first, last
-
-
-starts_within_compiled = kernel(starts_within)
-
-
-def keep_meeting(mine, mine_idx, others_idx, ylo, yhi, first, last, out_mine, out_others, n):
-    """Write the pairs of ``[first, last)`` ranges whose y ranges meet from ``n`` on;
-    returns the new count. A pair is written anyway and kept by moving on, not
-    by a branch (about half are kept: a branch would be mispredicted half the
-    time)."""
-    for o in range(len(mine)):
-        y0, y1, me = mine[o, 1], mine[o, 3], mine_idx[o]
-        for q in range(first[o], last[o]):
-            out_mine[n] = me
-            out_others[n] = others_idx[q]
-            n += (ylo[q] <= y1) & (y0 <= yhi[q])
-    return n
-
-
-keep_meeting_compiled = kernel(keep_meeting)
-
-
-def box_pairs(abox, a_idx, bbox, b_idx):
-    """Pairs ``(i, j)`` of boxes ``abox[i]``, ``bbox[j]`` (rows xlo, ylo, xhi, yhi) that
-    meet, for ``i`` in ``a_idx`` and ``j`` in ``b_idx``; closed boxes, touching counts.
-
-    A sweep in x in two halves: the pairs whose b box starts within the a
-    box's x range, and those whose a box starts strictly within the b box's
-    (together the pairs that overlap in x, each once); then the y ranges.
-    Both lists are walked in order of their left sides, with copies in that
-    order, so that the scans read consecutive memory.
-    """
-    a_idx = a_idx[np.argsort(abox[a_idx, 0], kind="mergesort")]
-    b_idx = b_idx[np.argsort(bbox[b_idx, 0], kind="mergesort")]
-    a_sorted = abox[a_idx]
-    b_sorted = bbox[b_idx]
-    a_first, a_last = starts_within_compiled(a_sorted, b_sorted[:, 0].copy(), False)
-    b_first, b_last = starts_within_compiled(b_sorted, a_sorted[:, 0].copy(), True)
-    total = (a_last - a_first).sum() + (b_last - b_first).sum()
-    pa = np.empty(total, np.int64)
-    pb = np.empty(total, np.int64)
-    n = keep_meeting_compiled(a_sorted, a_idx, b_idx, b_sorted[:, 1].copy(), b_sorted[:, 3].copy(),
-                     a_first, a_last, pa, pb, 0)
-    n = keep_meeting_compiled(b_sorted, b_idx, a_idx, a_sorted[:, 1].copy(), a_sorted[:, 3].copy(),
-                     b_first, b_last, pb, pa, n)
-    return pa[:n], pb[:n]
-
-
-box_pairs_compiled = kernel(box_pairs)
-
-
 def pair_order(cv, ce, ct, m):
-    """The order of contacts by vertex, then edge, then time.
+    """The order of contacts by vertex, then edge, then time (stable).
 
-    A counting sort by vertex (contacts per vertex are few), then each
-    vertex's run sorted by (edge, time): by insertion when short, else by
-    two stable sorts.
+    Counting sorts by edge, then by vertex (keys below ``m``, few contacts
+    each), then each pair's run, of a few contacts, by insertion on time.
     """
-    start, order = bucket_order_compiled(cv, m)
-    for v in range(m):
-        lo, hi = start[v], start[v + 1]
-        if hi - lo <= 24:
-            for j in range(lo + 1, hi):
-                x = order[j]
-                h = j
-                while h > lo and (ce[order[h - 1]] > ce[x]
-                                  or (ce[order[h - 1]] == ce[x] and ct[order[h - 1]] > ct[x])):
-                    order[h] = order[h - 1]
-                    h -= 1
-                order[h] = x
-        else:
-            run = order[lo:hi]
-            run = run[np.argsort(ct[run], kind="mergesort")]
-            order[lo:hi] = run[np.argsort(ce[run], kind="mergesort")]
+    order = bucket_order_compiled(ce, m)[1]
+    order = order[bucket_order_compiled(cv[order], m)[1]]
+    lo = 0
+    for hi in range(1, len(order) + 1):
+        if hi < len(order) and cv[order[hi]] == cv[order[lo]] and ce[order[hi]] == ce[order[lo]]:
+            continue
+        for j in range(lo + 1, hi):
+            x = order[j]
+            h = j
+            while h > lo and ct[order[h - 1]] > ct[x]:
+                order[h] = order[h - 1]
+                h -= 1
+            order[h] = x
+        lo = hi
     return order
 
 
 pair_order_compiled = kernel(pair_order)
 
 
-def crossing_candidates(times, xs, ys, counts, nxt, prv, eps, scale, slabs):
-    """Every contact of a vertex with a non-adjacent edge after which they cross.
+#: Columns of a vertex piece's row: its box (xlo, ylo, xhi, yhi; x moved by its
+#: slab), its times t0, t1, its ends x0, y0, x1, y1, and 1 if it moves.
+VERTEX_ROW = 11
+#: Columns of an edge piece's row: its box (widened by eps), t0, t1, its ends'
+#: positions a0, a1, b0, b1 (x, y each), and 1 if it moves.
+EDGE_ROW = 15
 
-    Returns ``(t, v, e, after)``: the time of the contact, the vertex, the
-    edge (by its first vertex) and the time just after, at which the
-    vertex's edges cross the edge properly (see
-    :func:`growmorph.certificate.first_crossing_time`).
+
+def vertex_pieces(times, xs, ys, counts, grid, shift):
+    """``(rows, owner)``: every vertex's pieces of motion (:data:`VERTEX_ROW`
+    columns) and their vertex, in order of their boxes' left sides."""
+    m = times.shape[0]
+    cap = m * (times.shape[1] + len(grid))
+    owner = np.empty(cap, np.int64)
+    t0 = np.empty(cap)
+    t1 = np.empty(cap)
+    slab = np.empty(cap, np.int64)
+    n = cut_compiled(times, counts, np.arange(m).reshape(m, 1), grid, owner, t0, t1, slab)
+    rows = np.empty((n, VERTEX_ROW))
+    for i in range(n):
+        x0, y0 = place_compiled(times, xs, ys, counts, owner[i], t0[i])
+        x1, y1 = place_compiled(times, xs, ys, counts, owner[i], t1[i])
+        dx = shift * slab[i]
+        rows[i, 0] = min(x0, x1) + dx
+        rows[i, 1] = min(y0, y1)
+        rows[i, 2] = max(x0, x1) + dx
+        rows[i, 3] = max(y0, y1)
+        rows[i, 4], rows[i, 5] = t0[i], t1[i]
+        rows[i, 6], rows[i, 7], rows[i, 8], rows[i, 9] = x0, y0, x1, y1
+        rows[i, 10] = (x0 != x1) or (y0 != y1)
+    order = float_order_compiled(rows[:, 0])
+    return rows[order], owner[:n][order]
+
+
+vertex_pieces_compiled = kernel(vertex_pieces)
+
+
+def edge_pieces(times, xs, ys, counts, nxt, grid, shift, eps):
+    """``(rows, owner)``: every edge's pieces of motion (:data:`EDGE_ROW` columns)
+    and their edge (by its first vertex), in order of their boxes' left sides.
+
+    Pieces of zero length at both ends (between stacked vertices) are left
+    out: such an edge cannot be crossed properly.
     """
-    m, k = times.shape
-    grid = np.linspace(0.0, 1.0, slabs + 1)
-    shift = 3.0 * scale
-    # pieces of vertex motion and of edge motion, their end positions and boxes
-    own = np.arange(m).reshape(m, 1)
-    vrows = own.copy()
-    erows = np.empty((m, 2), np.int64)
-    erows[:, 0] = own[:, 0]
-    erows[:, 1] = nxt
-    nv_max = m * (k + slabs)
-    ne_max = m * (2 * k + slabs)
-    vo = np.empty(nv_max, np.int64)
-    v0 = np.empty(nv_max)
-    v1 = np.empty(nv_max)
-    vs = np.empty(nv_max, np.int64)
-    nv = cut_compiled(times, counts, vrows, grid, vo, v0, v1, vs)
-    eo = np.empty(ne_max, np.int64)
-    e0 = np.empty(ne_max)
-    e1 = np.empty(ne_max)
-    es = np.empty(ne_max, np.int64)
-    ne = cut_compiled(times, counts, erows, grid, eo, e0, e1, es)
-    vp = np.empty((nv, 4))  # x0, y0, x1, y1
-    vbox = np.empty((nv, 4))  # xlo, ylo, xhi, yhi
-    v_moves = np.empty(nv, np.bool_)
-    for i in range(nv):
-        x0, y0 = place_compiled(times, xs, ys, counts, vo[i], v0[i])
-        x1, y1 = place_compiled(times, xs, ys, counts, vo[i], v1[i])
-        vp[i, 0], vp[i, 1], vp[i, 2], vp[i, 3] = x0, y0, x1, y1
-        dx = shift * vs[i]
-        vbox[i, 0] = min(x0, x1) + dx
-        vbox[i, 1] = min(y0, y1)
-        vbox[i, 2] = max(x0, x1) + dx
-        vbox[i, 3] = max(y0, y1)
-        v_moves[i] = (x0 != x1) or (y0 != y1)
-    ep = np.empty((ne, 8))  # a0, a1, b0, b1 as x, y
-    ebox = np.empty((ne, 4))
-    e_moves = np.empty(ne, np.bool_)
-    e_real = np.empty(ne, np.bool_)
-    for i in range(ne):
-        a = eo[i]
+    m = times.shape[0]
+    ends = np.empty((m, 2), np.int64)
+    ends[:, 0] = np.arange(m)
+    ends[:, 1] = nxt
+    cap = m * (2 * times.shape[1] + len(grid))
+    edge = np.empty(cap, np.int64)
+    t0 = np.empty(cap)
+    t1 = np.empty(cap)
+    slab = np.empty(cap, np.int64)
+    n = cut_compiled(times, counts, ends, grid, edge, t0, t1, slab)
+    rows = np.empty((n, EDGE_ROW))
+    owner = np.empty(n, np.int64)
+    kept = 0
+    for i in range(n):
+        a = edge[i]
         b = nxt[a]
-        ax0, ay0 = place_compiled(times, xs, ys, counts, a, e0[i])
-        ax1, ay1 = place_compiled(times, xs, ys, counts, a, e1[i])
-        bx0, by0 = place_compiled(times, xs, ys, counts, b, e0[i])
-        bx1, by1 = place_compiled(times, xs, ys, counts, b, e1[i])
-        ep[i, 0], ep[i, 1], ep[i, 2], ep[i, 3] = ax0, ay0, ax1, ay1
-        ep[i, 4], ep[i, 5], ep[i, 6], ep[i, 7] = bx0, by0, bx1, by1
-        dx = shift * es[i]
-        ebox[i, 0] = min(min(ax0, ax1), min(bx0, bx1)) + dx - eps
-        ebox[i, 1] = min(min(ay0, ay1), min(by0, by1)) - eps
-        ebox[i, 2] = max(max(ax0, ax1), max(bx0, bx1)) + dx + eps
-        ebox[i, 3] = max(max(ay0, ay1), max(by0, by1)) + eps
-        e_moves[i] = (ax0 != ax1) or (ay0 != ay1) or (bx0 != bx1) or (by0 != by1)
-        # an edge of zero length (between stacked vertices) cannot be crossed properly
-        e_real[i] = (ax0 != bx0) or (ay0 != by0) or (ax1 != bx1) or (ay1 != by1)
-    # broad phase: nothing starts between two pieces that both rest, and an
-    # edge of zero length cannot be crossed properly
-    real = np.flatnonzero(e_real)
-    pv1, pe1 = box_pairs_compiled(vbox, np.flatnonzero(v_moves), ebox, real)
-    pv2, pe2 = box_pairs_compiled(vbox, np.flatnonzero(~v_moves), ebox, real[e_moves[real]])
-    pv = np.concatenate((pv1, pv2))
-    pe = np.concatenate((pe1, pe2))
+        ax0, ay0 = place_compiled(times, xs, ys, counts, a, t0[i])
+        ax1, ay1 = place_compiled(times, xs, ys, counts, a, t1[i])
+        bx0, by0 = place_compiled(times, xs, ys, counts, b, t0[i])
+        bx1, by1 = place_compiled(times, xs, ys, counts, b, t1[i])
+        if not ((ax0 != bx0) or (ay0 != by0) or (ax1 != bx1) or (ay1 != by1)):
+            continue
+        dx = shift * slab[i]
+        rows[kept, 0] = min(min(ax0, ax1), min(bx0, bx1)) + dx - eps
+        rows[kept, 1] = min(min(ay0, ay1), min(by0, by1)) - eps
+        rows[kept, 2] = max(max(ax0, ax1), max(bx0, bx1)) + dx + eps
+        rows[kept, 3] = max(max(ay0, ay1), max(by0, by1)) + eps
+        rows[kept, 4], rows[kept, 5] = t0[i], t1[i]
+        rows[kept, 6], rows[kept, 7], rows[kept, 8], rows[kept, 9] = ax0, ay0, ax1, ay1
+        rows[kept, 10], rows[kept, 11], rows[kept, 12], rows[kept, 13] = bx0, by0, bx1, by1
+        rows[kept, 14] = (ax0 != ax1) or (ay0 != ay1) or (bx0 != bx1) or (by0 != by1)
+        owner[kept] = a
+        kept += 1
+    order = float_order_compiled(rows[:kept, 0])
+    return rows[order], owner[order]
+
+
+edge_pieces_compiled = kernel(edge_pieces)
+
+
+def piece_contacts(vp, vown, ep, eown, nxt, eps, scale):
+    """``(t, v, e)``: the roots of every vertex piece against every edge piece near it.
+
+    The broad phase is a sweep in x over both tables (sorted by their
+    boxes' left sides) in two halves: the edge pieces whose box starts
+    within a vertex piece's x range, then the vertex pieces whose box starts
+    strictly within an edge piece's (together every pair that overlaps in
+    x, once). Then y, the pieces' time spans (they must overlap), two
+    pieces that both rest (nothing starts between them) and adjacency; each
+    pair left meets the narrow phase at once, reading rows that the sweep
+    has just read.
+    """
+    nv, ne = len(vp), len(ep)
     cap = 1024
     ct = np.empty(cap)
     cv = np.empty(cap, np.int64)
     ce = np.empty(cap, np.int64)
     nc = 0
     roots = np.empty(2)
-    for p in range(len(pv)):
-        iv, ie = pv[p], pe[p]
-        v = vo[iv]
-        e = eo[ie]
-        if v == e or v == nxt[e]:
-            continue
-        lo = max(v0[iv], e0[ie])
-        hi = min(v1[iv], e1[ie])
-        if not hi > lo:
-            continue
-        # everything is linear on [lo, hi]: interpolate within the pieces
-        hv = v1[iv] - v0[iv]
-        he = e1[ie] - e0[ie]
-        fv0, fv1 = (lo - v0[iv]) / hv, (hi - v0[iv]) / hv
-        fe0, fe1 = (lo - e0[ie]) / he, (hi - e0[ie]) / he
-        px0, py0, px1, py1 = vp[iv, 0], vp[iv, 1], vp[iv, 2], vp[iv, 3]
-        dqx, dqy = px1 - px0, py1 - py0
-        q0x, q0y = px0 + fv0 * dqx, py0 + fv0 * dqy
-        q1x, q1y = px0 + fv1 * dqx, py0 + fv1 * dqy
-        ax0, ay0, ax1, ay1 = ep[ie, 0], ep[ie, 1], ep[ie, 2], ep[ie, 3]
-        bx0, by0, bx1, by1 = ep[ie, 4], ep[ie, 5], ep[ie, 6], ep[ie, 7]
-        dax, day, dbx, dby = ax1 - ax0, ay1 - ay0, bx1 - bx0, by1 - by0
-        a0x, a0y = ax0 + fe0 * dax, ay0 + fe0 * day
-        a1x, a1y = ax0 + fe1 * dax, ay0 + fe1 * day
-        b0x, b0y = bx0 + fe0 * dbx, by0 + fe0 * dby
-        b1x, b1y = bx0 + fe1 * dbx, by0 + fe1 * dby
-        # A vertex stacked on an end of the edge for the whole piece
-        # (equal to the bit at both ends, all three linear: equal
-        # throughout) sits on the edge's end, never inside it: no
-        # crossing starts there, and such pairs are most of the
-        # candidates of growth morphs. Rounding keeps the pair.
-        if ((q0x == a0x and q0y == a0y and q1x == a1x and q1y == a1y)
-                or (q0x == b0x and q0y == b0y and q1x == b1x and q1y == b1y)):
-            continue
-        nr = contacts_compiled(q0x, q0y, q1x, q1y, a0x, a0y, a1x, a1y,
-                      b0x, b0y, b1x, b1y, eps, scale, roots)
-        for j in range(nr):
-            r = roots[j]
-            # a root at the end of a piece is the root at the start
-            # of the next pieces, looked at anyway (nothing starts at 1)
-            if not (r < 1.0 or hi >= 1.0):
-                continue
-            if nc == cap:
-                cap *= 2
-                ct2 = np.empty(cap)
-                cv2 = np.empty(cap, np.int64)
-                ce2 = np.empty(cap, np.int64)
-                ct2[:nc] = ct[:nc]
-                cv2[:nc] = cv[:nc]
-                ce2[:nc] = ce[:nc]
-                ct, cv, ce = ct2, cv2, ce2
-            ct[nc] = lo + r * (hi - lo)
-            cv[nc] = v
-            ce[nc] = e
-            nc += 1
-    # by pair, then time: the same contact seen by two pieces or as a double root once
-    order = pair_order_compiled(cv[:nc], ce[:nc], ct[:nc], m)
+    for half in range(2):
+        f = 0
+        for o in range(nv if half == 0 else ne):
+            if half == 0:
+                xlo, ylo, xhi, yhi = vp[o, 0], vp[o, 1], vp[o, 2], vp[o, 3]
+                while f < ne and ep[f, 0] < xlo:
+                    f += 1
+            else:
+                xlo, ylo, xhi, yhi = ep[o, 0], ep[o, 1], ep[o, 2], ep[o, 3]
+                while f < nv and vp[f, 0] <= xlo:
+                    f += 1
+            q = f
+            while True:
+                if half == 0:
+                    if q >= ne or ep[q, 0] > xhi:
+                        break
+                    iv, ie = o, q
+                    oy0, oy1 = ep[q, 1], ep[q, 3]
+                else:
+                    if q >= nv or vp[q, 0] > xhi:
+                        break
+                    iv, ie = q, o
+                    oy0, oy1 = vp[q, 1], vp[q, 3]
+                q += 1
+                if not (oy0 <= yhi and ylo <= oy1):
+                    continue
+                tv0, tv1, te0, te1 = vp[iv, 4], vp[iv, 5], ep[ie, 4], ep[ie, 5]
+                lo = max(tv0, te0)
+                hi = min(tv1, te1)
+                if not hi > lo:
+                    continue
+                if vp[iv, 10] == 0.0 and ep[ie, 14] == 0.0:
+                    continue
+                v = vown[iv]
+                e = eown[ie]
+                if v == e or v == nxt[e]:
+                    continue
+                # everything is linear on [lo, hi]: interpolate within the pieces
+                hv = tv1 - tv0
+                he = te1 - te0
+                fv0, fv1 = (lo - tv0) / hv, (hi - tv0) / hv
+                fe0, fe1 = (lo - te0) / he, (hi - te0) / he
+                px0, py0, px1, py1 = vp[iv, 6], vp[iv, 7], vp[iv, 8], vp[iv, 9]
+                dqx, dqy = px1 - px0, py1 - py0
+                q0x, q0y = px0 + fv0 * dqx, py0 + fv0 * dqy
+                q1x, q1y = px0 + fv1 * dqx, py0 + fv1 * dqy
+                ax0, ay0, ax1, ay1 = ep[ie, 6], ep[ie, 7], ep[ie, 8], ep[ie, 9]
+                bx0, by0, bx1, by1 = ep[ie, 10], ep[ie, 11], ep[ie, 12], ep[ie, 13]
+                dax, day, dbx, dby = ax1 - ax0, ay1 - ay0, bx1 - bx0, by1 - by0
+                a0x, a0y = ax0 + fe0 * dax, ay0 + fe0 * day
+                a1x, a1y = ax0 + fe1 * dax, ay0 + fe1 * day
+                b0x, b0y = bx0 + fe0 * dbx, by0 + fe0 * dby
+                b1x, b1y = bx0 + fe1 * dbx, by0 + fe1 * dby
+                # A vertex stacked on an end of the edge for the whole piece
+                # (equal to the bit at both ends, all three linear: equal
+                # throughout) sits on the edge's end, never inside it: no
+                # crossing starts there, and such pairs are most of the
+                # candidates of growth morphs. Rounding keeps the pair.
+                if ((q0x == a0x and q0y == a0y and q1x == a1x and q1y == a1y)
+                        or (q0x == b0x and q0y == b0y and q1x == b1x and q1y == b1y)):
+                    continue
+                n_roots = contacts_compiled(q0x, q0y, q1x, q1y, a0x, a0y, a1x, a1y,
+                                            b0x, b0y, b1x, b1y, eps, scale, roots)
+                for j in range(n_roots):
+                    r = roots[j]
+                    # a root at the end of a piece is the root at the start
+                    # of the next pieces, looked at anyway (nothing starts at 1)
+                    if not (r < 1.0 or hi >= 1.0):
+                        continue
+                    if nc == cap:
+                        cap *= 2
+                        ct = grown_compiled(ct, nc, cap)
+                        cv = grown_compiled(cv, nc, cap)
+                        ce = grown_compiled(ce, nc, cap)
+                    ct[nc] = lo + r * (hi - lo)
+                    cv[nc] = v
+                    ce[nc] = e
+                    nc += 1
+    return ct[:nc], cv[:nc], ce[:nc]
+
+
+piece_contacts_compiled = kernel(piece_contacts)
+
+
+def grown(values, n, cap):
+    """A copy of ``values[:n]`` with room for ``cap`` items."""
+    out = np.empty(cap, values.dtype)
+    out[:n] = values[:n]
+    return out
+
+
+grown_compiled = kernel(grown)
+
+
+def crossings_after(ct, cv, ce, times, xs, ys, counts, nxt, prv, eps):
+    """The contacts ``(t, v, e)`` after which the vertex's edges cross the edge
+    properly, and the time looked at: ``(t, v, e, after)``.
+
+    Each contact once (by pair, then time: the same contact seen by two
+    pieces or as a double root), looked at just after it: half-way to the
+    next root of the same pair, or a small step if none follows soon.
+    """
+    order = pair_order_compiled(cv, ce, ct, len(nxt))
     ct, cv, ce = ct[order], cv[order], ce[order]
+    nc = len(ct)
     keep = np.ones(nc, np.bool_)
     for i in range(1, nc):
         keep[i] = ct[i] != ct[i - 1] or cv[i] != cv[i - 1] or ce[i] != ce[i - 1]
     ct, cv, ce = ct[keep], cv[keep], ce[keep]
     nc = len(ct)
-    # look just after each root: half-way to the next root of the same pair,
-    # or a small step if none follows soon; there the vertex's two edges must
-    # cross the edge properly
     hit = np.zeros(nc, np.bool_)
     after = np.empty(nc)
+    last_v, last_a = -1, np.nan
+    ux = uy = qx = qy = wx = wy = 0.0
     for i in range(nc):
         t = ct[i]
         same_next = i + 1 < nc and cv[i + 1] == cv[i] and ce[i + 1] == ce[i]
@@ -487,9 +495,11 @@ def crossing_candidates(times, xs, ys, counts, nxt, prv, eps, scale, slabs):
         f = nxt[e]
         w = nxt[v]
         u = prv[v]
-        ux, uy = place_compiled(times, xs, ys, counts, u, a)
-        qx, qy = place_compiled(times, xs, ys, counts, v, a)
-        wx, wy = place_compiled(times, xs, ys, counts, w, a)
+        if v != last_v or a != last_a:  # the vertex's side, shared by its run of contacts
+            ux, uy = place_compiled(times, xs, ys, counts, u, a)
+            qx, qy = place_compiled(times, xs, ys, counts, v, a)
+            wx, wy = place_compiled(times, xs, ys, counts, w, a)
+            last_v, last_a = v, a
         ax, ay = place_compiled(times, xs, ys, counts, e, a)
         bx, by = place_compiled(times, xs, ys, counts, f, a)
         if not (u == e or u == f or v == e or v == f):
@@ -499,6 +509,27 @@ def crossing_candidates(times, xs, ys, counts, nxt, prv, eps, scale, slabs):
         if not (v == e or v == f or w == e or w == f):
             hit[i] = proper_compiled(qx, qy, wx, wy, ax, ay, bx, by, eps)
     return ct[hit], cv[hit], ce[hit], after[hit]
+
+
+crossings_after_compiled = kernel(crossings_after)
+
+
+def crossing_candidates(times, xs, ys, counts, nxt, prv, eps, scale, slabs):
+    """Every contact of a vertex with a non-adjacent edge after which they cross.
+
+    Returns ``(t, v, e, after)``: the time of the contact, the vertex, the
+    edge (by its first vertex) and the time just after, at which the
+    vertex's edges cross the edge properly (see
+    :func:`growmorph.certificate.first_crossing_time`). The steps: pieces
+    of motion of every vertex and edge, their contacts (a sweep and the
+    quadratics), the look after each contact.
+    """
+    grid = np.linspace(0.0, 1.0, slabs + 1)
+    shift = 3.0 * scale
+    vp, vown = vertex_pieces_compiled(times, xs, ys, counts, grid, shift)
+    ep, eown = edge_pieces_compiled(times, xs, ys, counts, nxt, grid, shift, eps)
+    ct, cv, ce = piece_contacts_compiled(vp, vown, ep, eown, nxt, eps, scale)
+    return crossings_after_compiled(ct, cv, ce, times, xs, ys, counts, nxt, prv, eps)
 
 
 crossing_candidates_compiled = kernel(crossing_candidates)

@@ -1,17 +1,20 @@
-"""A stable counting sort of indices by small integer keys, as a compiled loop.
+"""Stable sorts of indices as compiled loops: by small integer keys, and by floats.
 
 The arrangement groups half-edges by their tail vertex, the certificate
 groups contacts by their vertex: both are keys in ``0 .. count - 1`` with
 few items per key, where a counting sort is one pass and a comparison sort
-is ``n log n``. Written plain and compiled at import by
-:func:`growmorph._jit.kernel`.
+is ``n log n``. The certificate's sweep orders boxes by their left sides,
+floats spread over a known range: a counting sort into as many buckets as
+keys, then each bucket in order, is a few passes too (numba's own stable
+argsort took 0.3 ms for 6000 keys, a tenth of the whole crossing search).
+Written plain and compiled at import by :func:`growmorph._jit.kernel`.
 """
 
 import numpy as np
 
 from ._jit import kernel
 
-__all__ = ["bucket_order_compiled"]
+__all__ = ["bucket_order_compiled", "float_order_compiled"]
 
 
 def bucket_order(keys, count):
@@ -38,3 +41,65 @@ def bucket_order(keys, count):
 
 
 bucket_order_compiled = kernel(bucket_order)
+
+
+#: Moves per key that a bucket's insertion sort may make before the bucket is
+#: sorted by a merge sort instead (keys bunched in one place, far from the
+#: rest; equal keys cost no moves).
+INSERTION_MOVES = 8
+
+
+def float_order(keys):
+    """The indices that sort ``keys``, stable: ``np.argsort(keys, kind="stable")``.
+
+    The finite keys are counted into ``len(keys)`` buckets of equal width
+    between the smallest and the largest, and each bucket is sorted by
+    insertion, or by a merge sort once the insertion has moved keys more
+    than :data:`INSERTION_MOVES` places each; infinities and NaN go first
+    (-inf) and last (+inf, then NaN), as numpy puts them.
+
+    Examples
+    --------
+    >>> float_order_compiled(np.array([0.5, -1.0, np.nan, 0.5, 2.0])).tolist()
+    [1, 0, 3, 4, 2]
+    """
+    n = len(keys)
+    lo, hi = np.inf, -np.inf
+    for i in range(n):
+        x = keys[i]
+        if np.isfinite(x):
+            lo = min(lo, x)
+            hi = max(hi, x)
+    width = hi - lo
+    ids = np.empty(n, np.int64)
+    for i in range(n):
+        x = keys[i]
+        if np.isnan(x):
+            ids[i] = n + 2
+        elif x == np.inf:
+            ids[i] = n + 1
+        elif x == -np.inf:
+            ids[i] = 0
+        else:
+            f = (x - lo) / width if width > 0 else 0.0  # in [0, 1]; nan if width overflowed
+            ids[i] = 1 + (min(int(f * n), n - 1) if f >= 0 else 0)
+    start, order = bucket_order_compiled(ids, n + 3)
+    for b in range(1, n + 1):
+        first, last = start[b], start[b + 1]
+        budget = INSERTION_MOVES * (last - first)
+        for j in range(first + 1, last):
+            item = order[j]
+            h = j
+            while h > first and keys[order[h - 1]] > keys[item]:
+                order[h] = order[h - 1]
+                h -= 1
+            order[h] = item
+            budget -= j - h
+            if budget < 0:  # stable so far: a stable sort of this state is the answer
+                run = order[first:last]
+                order[first:last] = run[np.argsort(keys[run], kind="mergesort")]
+                break
+    return order
+
+
+float_order_compiled = kernel(float_order)

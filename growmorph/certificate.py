@@ -37,20 +37,20 @@ does not count, and the sampled frames drop it. Once open it must be
 simple and clear of the others; a crossing it already has when it opens is
 seen by the sampled frames, not by the exact search.
 
-Where the time goes (default morphs of the dev corpus, 400-550 vertices,
-about 5-7 ms of work in all, 3.5-5.5 ms of wall time on two cores, see
-below): the exact search 1-4 ms (20 000-50 000 box pairs and
-3 000-14 000 contact roots per morph, most of them vertices that meet an
-edge's end at a knot: stacked vertices parting, or born at one point, which
-are contacts but no crossings), GEOS's simplicity test of the 199 sampled
-frames 1-4 ms (building the rings a sixth of it), evaluating the frames and
-the endpoint test a few tenths. The search, the knot simplification, the
-endpoint trace and the frames' repeats are compiled loops
-(:mod:`growmorph._certificate_kernels`): as numpy calls over the box pairs,
-the gathers and temporaries cost several times the arithmetic (the array
-version took 4-19 ms for the search alone on the same morphs). The knot
-search is one binary search per query, and a contact seen by two pieces is
-tested once.
+Where the time goes (default morphs of glyph pairs, 470-530 vertices,
+about 4 ms of work in all, see below): the exact search 1.4-3 ms
+(100 000-200 000 box pairs in x, 40 000-60 000 of them meeting in y too,
+about 25 000 quadratics and 2 000-12 000 contact roots per morph, most of
+them vertices that meet an edge's end at a knot: stacked vertices parting,
+or born at one point, which are contacts but no crossings), GEOS's
+simplicity test of the 199 sampled frames about 2 ms (building the rings a
+sixth of it), evaluating the frames and the endpoint test a few tenths. The
+search, the knot simplification, the endpoint trace and the frames'
+repeats are compiled loops (:mod:`growmorph._certificate_kernels`): as
+numpy calls over the box pairs, the gathers and temporaries cost several
+times the arithmetic (the array version took 4-19 ms for the search alone
+on the same morphs). The knot search is one binary search per query, and a
+contact seen by two pieces is tested once.
 
 The two halves are independent, and both release the GIL (the kernels are
 compiled ``nogil``, shapely's vectorised calls drop it around GEOS): on two

@@ -13,10 +13,17 @@ from hypothesis import strategies as st
 
 import growmorph
 from growmorph import PathMorph, VertexPaths
+from growmorph._certificate_kernels import EDGE_ROW, VERTEX_ROW
 from growmorph._certificate_kernels import closed_distinct_compiled as closed_distinct
+from growmorph._certificate_kernels import contacts_compiled as contacts
 from growmorph._certificate_kernels import crossing_candidates_compiled as crossing_candidates
+from growmorph._certificate_kernels import edge_pieces_compiled as edge_pieces
+from growmorph._certificate_kernels import pair_order_compiled as pair_order
+from growmorph._certificate_kernels import piece_contacts_compiled as piece_contacts
+from growmorph._certificate_kernels import proper_compiled as proper
 from growmorph._certificate_kernels import simplify_compiled as simplify
 from growmorph._certificate_kernels import traces_compiled as traces
+from growmorph._certificate_kernels import vertex_pieces_compiled as vertex_pieces
 from growmorph.certificate import _ring_neighbours, _traces, first_crossing_time
 from growmorph.tolerance import scale_of, tol
 
@@ -377,3 +384,111 @@ def test_paths_that_are_not_2d_are_refused_not_read_past_their_end(dim):
     for check in (first_crossing_time, growmorph.validity):
         with pytest.raises(UnsupportedShapeError, match="2D vertex paths"):
             check(m)
+
+
+# -- the steps of the crossing search -------------------------------------------------------
+
+
+def pieces_of(m, slabs=4):
+    vp = m.paths
+    scale = scale_of(vp.points.reshape(-1, 2))
+    eps = tol.collinear * scale
+    nxt, _ = _ring_neighbours(m.rings, len(vp))
+    t, x, y, c = simplify(vp.times, vp.points, vp.counts, scale)
+    grid = np.linspace(0.0, 1.0, slabs + 1)
+    vrows, vown = vertex_pieces(t, x, y, c, grid, 3.0 * scale)
+    erows, eown = edge_pieces(t, x, y, c, nxt, grid, 3.0 * scale, eps)
+    return vrows, vown, erows, eown, nxt, eps, scale
+
+
+def stacked_and_resting_morph(rng, n=12):
+    """A random knot morph in which some vertices rest and some sit on their neighbour."""
+    m = random_morph(rng, n=n, knots=3)
+    times, pts = m.paths.times.copy(), m.paths.points.copy()
+    for i in rng.choice(n, n // 3, replace=False):
+        pts[i] = pts[i, :1]                      # at rest throughout
+    for i in rng.choice(n - 1, n // 4, replace=False):
+        times[i + 1], pts[i + 1] = times[i], pts[i]  # stacked on the vertex before it
+    return PathMorph(pts[:, 0], pts[:, -1], VertexPaths(times, pts), "linear")
+
+
+def contacts_of_every_pair(vrows, vown, erows, eown, nxt, eps, scale):
+    """The contacts of every vertex piece with every edge piece, no broad phase: the
+    oracle of the sweep (the narrow phase's arithmetic, written out once more)."""
+    found = set()
+    roots = np.empty(2)
+    for pv, v in zip(vrows, vown):
+        for pe, e in zip(erows, eown):
+            lo, hi = max(pv[4], pe[4]), min(pv[5], pe[5])
+            if v == e or v == nxt[e] or not hi > lo or (pv[10] == 0 and pe[14] == 0):
+                continue
+            fv = [(lo - pv[4]) / (pv[5] - pv[4]), (hi - pv[4]) / (pv[5] - pv[4])]
+            fe = [(lo - pe[4]) / (pe[5] - pe[4]), (hi - pe[4]) / (pe[5] - pe[4])]
+            q = [(pv[6] + f * (pv[8] - pv[6]), pv[7] + f * (pv[9] - pv[7])) for f in fv]
+            a = [(pe[6] + f * (pe[8] - pe[6]), pe[7] + f * (pe[9] - pe[7])) for f in fe]
+            b = [(pe[10] + f * (pe[12] - pe[10]), pe[11] + f * (pe[13] - pe[11])) for f in fe]
+            if q == a or q == b:
+                continue
+            n = contacts(*q[0], *q[1], *a[0], *a[1], *b[0], *b[1], eps, scale, roots)
+            for r in roots[:n]:
+                if r < 1.0 or hi >= 1.0:
+                    found.add((lo + r * (hi - lo), int(v), int(e)))
+    return found
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.sampled_from([1, 4]))
+def test_the_sweep_finds_the_contacts_of_every_pair_of_pieces(seed, slabs):
+    rng = np.random.default_rng(seed)
+    m = stacked_and_resting_morph(rng) if seed % 2 else random_morph(rng, n=12, knots=3)
+    tables = pieces_of(m, slabs)
+    t, v, e = piece_contacts(*tables)
+    assert set(zip(t.tolist(), v.tolist(), e.tolist())) == contacts_of_every_pair(*tables)
+
+
+def test_piece_tables_are_sorted_by_their_boxes_left_side_and_keep_every_moving_edge():
+    m = stacked_and_resting_morph(np.random.default_rng(3))
+    vrows, vown, erows, eown, nxt, eps, scale = pieces_of(m)
+    for rows in (vrows, erows):
+        assert (np.diff(rows[:, 0]) >= 0).all()
+        assert (rows[:, 0] <= rows[:, 2]).all() and (rows[:, 1] <= rows[:, 3]).all()
+    assert vrows.shape[1] == VERTEX_ROW and erows.shape[1] == EDGE_ROW
+    # no edge piece of zero length at both ends, and every vertex has pieces covering [0, 1]
+    assert ((erows[:, 6:8] != erows[:, 10:12]).any(1) | (erows[:, 8:10] != erows[:, 12:14]).any(1)).all()
+    for v in range(len(m.paths)):
+        mine = vrows[vown == v]
+        spans = sorted(zip(mine[:, 4], mine[:, 5]))
+        assert spans[0][0] == 0.0 and spans[-1][1] == 1.0
+        assert all(a[1] == b[0] for a, b in zip(spans, spans[1:]))
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.lists(st.tuples(st.integers(0, 5), st.integers(0, 5), st.sampled_from([0.0, 0.25, 0.5, 1.0])),
+                max_size=40))
+def test_contacts_are_ordered_by_vertex_edge_and_time_stably(rows):
+    cv = np.array([r[0] for r in rows], np.int64)
+    ce = np.array([r[1] for r in rows], np.int64)
+    ct = np.array([r[2] for r in rows], np.float64)
+    assert pair_order(cv, ce, ct, 6).tolist() == np.lexsort((ct, ce, cv)).tolist()
+
+
+COORD = st.sampled_from([0.0, 1.0, -1.0, 2.0, 0.5, 1e-12, -1e-12, 3.0])
+
+
+@settings(max_examples=400, deadline=None)
+@given(st.lists(COORD, min_size=8, max_size=8), st.sampled_from([0.0, 1e-9, 0.1, 1.0]))
+def test_a_proper_crossing_is_decided_as_by_the_margins_alone(c, eps):
+    # the sign test before the lengths is only a shortcut: the verdict is the
+    # margins' (each end of a segment strictly beyond eps * length of the other's line)
+    px, py, qx, qy, ax, ay, bx, by = c
+
+    def cross(ux, uy, wx, wy):
+        return ux * wy - uy * wx
+    o1 = cross(qx - px, qy - py, ax - px, ay - py)
+    o2 = cross(qx - px, qy - py, bx - px, by - py)
+    o3 = cross(bx - ax, by - ay, px - ax, py - ay)
+    o4 = cross(bx - ax, by - ay, qx - ax, qy - ay)
+    ea, eb = eps * np.hypot(qx - px, qy - py), eps * np.hypot(bx - ax, by - ay)
+    want = (((o1 > ea and o2 < -ea) or (o1 < -ea and o2 > ea))
+            and ((o3 > eb and o4 < -eb) or (o3 < -eb and o4 > eb)))
+    assert proper(*c, eps) == want
