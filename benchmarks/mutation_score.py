@@ -43,6 +43,7 @@ REPO = Path(__file__).resolve().parents[1]
 MODULES = {
     "certificate_kernels": ("growmorph/_certificate_kernels.py",
                             ["tests/growmorph/test_certificate*.py"]),
+    "counting_sort": ("growmorph/_counting_sort.py", ["tests/growmorph/test_counting_sort.py"]),
     "exact_contacts": ("mesh3d/exact_contacts.py", ["tests/mesh3d/test_multi_merge.py"]),
     "first_failure": ("growmorph/_first_failure.py", ["tests/growmorph/test_first_failure.py"]),
     "paths_kernel": ("growmorph/_paths_kernel.py", ["tests/growmorph/test_paths*.py"]),

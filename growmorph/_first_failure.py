@@ -88,7 +88,8 @@ class _Scan:
                     self.bound = min(self.bound, self.ts[k])
 
 
-def first_failure(test, ts, side_job=None, chunk: int = CHUNK, threads: int | None = None):
+def first_failure(test, ts, side_job=None, chunk: int = CHUNK, threads: int | None = None,
+                  before=None):
     """The first time in ``ts`` at which ``test`` fails, before the bound ``side_job`` gives.
 
     Parameters
@@ -105,6 +106,12 @@ def first_failure(test, ts, side_job=None, chunk: int = CHUNK, threads: int | No
     threads : int, optional
         1 runs everything on the calling thread; default: 2 when this
         process may use more than one core.
+    before : callable, optional
+        ``before() -> bool``, run on the calling thread once the side job
+        has been handed to the helper (so that the helper's start, a wake-up
+        of a sleeping thread, overlaps it), or first of all on one thread.
+        True stops everything: no time is tested, the side job's result is
+        not waited for, and the answer is ``(None, None, None)``.
 
     Returns
     -------
@@ -131,9 +138,13 @@ def first_failure(test, ts, side_job=None, chunk: int = CHUNK, threads: int | No
             return bound
 
         job = _helper().submit(helper)
+        if before is not None and before():
+            return None, None, None
         scan.run()
         bound = job.result()
     else:
+        if before is not None and before():
+            return None, None, None
         bound = side()
         scan.run()
     if scan.index is not None and bound is not None and ts[scan.index] >= bound:

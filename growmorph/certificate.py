@@ -314,16 +314,23 @@ def validity(morph, frames: int = 201, threads: int | None = None) -> Validity:
             "the certificate takes vertex-path morphs (every method but edge-angle)")
     _check_planar(morph.paths)
     several = len(morph.rings) > 1
-    off, why = (_rings_endpoint_mismatch if several else _endpoint_mismatch)(morph)
-    if off is not None:
-        return Validity(False, off, None, why)
     ts = np.linspace(0.0, 1.0, frames)[1:-1]
     if threads is None and len(morph.paths) * len(ts) < _THREADED_WORK:
         threads = 1
-    # the crossing search and the sampled frames side by side (two cores):
-    # frames at or after the first crossing need no test
+    endpoints = []
+
+    def wrong_endpoints():
+        endpoints.extend((_rings_endpoint_mismatch if several else _endpoint_mismatch)(morph))
+        return endpoints[0] is not None
+
+    # the crossing search and the sampled frames side by side (two cores),
+    # the endpoints tested while the search starts: frames at or after the
+    # first crossing need no test, and wrong endpoints none at all
     t_cross, bad, reason = first_failure(_rings_test(morph) if several else _ring_test(morph),
-                                         ts, _crossing_search(morph, frames), threads=threads)
+                                         ts, _crossing_search(morph, frames), threads=threads,
+                                         before=wrong_endpoints)
+    if endpoints[0] is not None:
+        return Validity(False, endpoints[0], None, endpoints[1])
     t_bad = None if bad is None else float(ts[bad])
     if t_bad is None and t_cross is not None:
         return Validity(False, t_cross, t_cross, "crossing")

@@ -75,6 +75,37 @@ def test_two_threads_test_every_chunk_once_and_the_side_job_runs_on_the_helper()
 
 
 @pytest.mark.parametrize("threads", [1, 2])
+def test_a_before_that_says_stop_stops_everything_and_one_that_does_not_changes_nothing(threads):
+    calls, order = [], []
+    release = threading.Event()
+
+    def before(stop):
+        def run():
+            order.append(("before", threading.current_thread() is threading.main_thread()))
+            return stop
+        return run
+
+    def side():
+        order.append(("side", None))
+        release.wait(10)  # the helper is still busy when before answers
+        return 0.5
+
+    got = first_failure(failing_at([40], calls), TS, side, chunk=10, threads=threads,
+                        before=before(True))
+    release.set()
+    assert got == (None, None, None) and calls == []  # no frame tested
+    # on the calling thread; on one thread first of all, so that a stop costs nothing
+    assert ("before", True) in order
+    if threads == 1:
+        assert order == [("before", True)]
+    calls.clear()
+    got = first_failure(failing_at([40, 70], calls), TS, lambda: 0.5, chunk=10, threads=threads,
+                        before=before(False))
+    assert got == (0.5, 40, "frame 40")
+    assert got == first_failure(failing_at([40, 70]), TS, lambda: 0.5, chunk=10, threads=threads)
+
+
+@pytest.mark.parametrize("threads", [1, 2])
 def test_errors_of_the_test_and_of_the_side_job_reach_the_caller(threads):
     def broken(ts):
         raise ValueError("the test broke")
