@@ -17,6 +17,7 @@ from growmorph._certificate_kernels import EDGE_ROW, VERTEX_ROW
 from growmorph._certificate_kernels import closed_distinct_compiled as closed_distinct
 from growmorph._certificate_kernels import contacts_compiled as contacts
 from growmorph._certificate_kernels import crossing_candidates_compiled as crossing_candidates
+from growmorph._certificate_kernels import crossings_after_compiled as crossings_after
 from growmorph._certificate_kernels import edge_pieces_compiled as edge_pieces
 from growmorph._certificate_kernels import pair_order_compiled as pair_order
 from growmorph._certificate_kernels import piece_contacts_compiled as piece_contacts
@@ -472,7 +473,7 @@ def test_contacts_are_ordered_by_vertex_edge_and_time_stably(rows):
     assert pair_order(cv, ce, ct, 6).tolist() == np.lexsort((ct, ce, cv)).tolist()
 
 
-COORD = st.sampled_from([0.0, 1.0, -1.0, 2.0, 0.5, 1e-12, -1e-12, 3.0])
+COORD = st.sampled_from([0.0, 1.0, -1.0, 2.0, 0.5, 0.1, 0.3, 1e-12, -1e-12, 3.0])
 
 
 @settings(max_examples=400, deadline=None)
@@ -492,3 +493,38 @@ def test_a_proper_crossing_is_decided_as_by_the_margins_alone(c, eps):
     want = (((o1 > ea and o2 < -ea) or (o1 < -ea and o2 > ea))
             and ((o3 > eb and o4 < -eb) or (o3 < -eb and o4 > eb)))
     assert proper(*c, eps) == want
+
+
+def square_crossing_search(end_x=-1.0):
+    """The square whose vertex 2 passes through edge 3 -> 0, at t = 1 / (1 - end_x), to
+    (end_x, 0.5), as the look after sees it."""
+    sq = square(0, 0, 1)
+    end = sq.copy()
+    end[2] = [end_x, 0.5]
+    vp = VertexPaths(np.tile([0.0, 1.0], (4, 1)), np.stack([sq, end], axis=1))
+    nxt, prv = _ring_neighbours([(0, 4)], 4)
+    t, x, y, c = simplify(vp.times, vp.points, vp.counts, 2.0)
+    return lambda ct, cv, ce: crossings_after(np.array(ct, float), np.array(cv, np.int64),
+                                              np.array(ce, np.int64), t, x, y, c, nxt, prv,
+                                              tol.collinear * 2.0)
+
+
+def test_the_look_after_takes_each_contact_once_and_each_vertex_where_it_is():
+    look = square_crossing_search()
+    # both edges at vertex 2's contact, each seen twice: vertex 1's look must
+    # not lend vertex 2 its neighbours' places (nor the other way round)
+    t, v, e, after = look([0.5, 0.5, 0.5, 0.5], [1, 2, 1, 2], [3, 3, 3, 3])
+    assert t.tolist() == [0.5, 0.5] and v.tolist() == [1, 2] and e.tolist() == [3, 3]
+    assert (0.5 < after).all() and (after <= 0.5 + 1e-6).all()
+
+
+def test_the_look_after_steps_past_a_next_root_closer_than_rounding():
+    # a second root of the same pair one ulp later: half-way is no time at
+    # all, so the look steps 1e-9 on, never back and never far (the vertex
+    # is fast: 1e-9 later it is well past the edge; t0 a power of two, so
+    # that t0 plus half an ulp rounds back to t0)
+    look = square_crossing_search(end_x=-8191.0)
+    t0 = 2.0 ** -13
+    t, v, e, after = look([t0, np.nextafter(t0, 1.0)], [2, 2], [3, 3])
+    assert t.tolist() == [t0, np.nextafter(t0, 1.0)]
+    assert t0 < after[0] <= t0 + 2e-9 and t[1] < after[1] <= t[1] + 1e-6
