@@ -390,10 +390,10 @@ def test_paths_that_are_not_2d_are_refused_not_read_past_their_end(dim):
 # -- the steps of the crossing search -------------------------------------------------------
 
 
-def pieces_of(m, slabs=4):
+def pieces_of(m, slabs=4, widen=True):
     vp = m.paths
     scale = scale_of(vp.points.reshape(-1, 2))
-    eps = tol.collinear * scale
+    eps = tol.collinear * scale if widen else 0.0  # 0: boxes of both kinds start at equal x
     nxt, _ = _ring_neighbours(m.rings, len(vp))
     t, x, y, c = simplify(vp.times, vp.points, vp.counts, scale)
     grid = np.linspace(0.0, 1.0, slabs + 1)
@@ -414,14 +414,18 @@ def stacked_and_resting_morph(rng, n=12):
 
 
 def contacts_of_every_pair(vrows, vown, erows, eown, nxt, eps, scale):
-    """The contacts of every vertex piece with every edge piece, no broad phase: the
-    oracle of the sweep (the narrow phase's arithmetic, written out once more)."""
+    """The contacts of every vertex piece with every edge piece whose box it meets,
+    every pair tried: the oracle of the sweep (the narrow phase's arithmetic, written
+    out once more). The boxes stay: far apart, an edge shrunk to a point has
+    "roots" anywhere, which the look after would refuse."""
     found = set()
     roots = np.empty(2)
     for pv, v in zip(vrows, vown):
         for pe, e in zip(erows, eown):
             lo, hi = max(pv[4], pe[4]), min(pv[5], pe[5])
             if v == e or v == nxt[e] or not hi > lo or (pv[10] == 0 and pe[14] == 0):
+                continue
+            if not (pv[0] <= pe[2] and pe[0] <= pv[2] and pv[1] <= pe[3] and pe[1] <= pv[3]):
                 continue
             fv = [(lo - pv[4]) / (pv[5] - pv[4]), (hi - pv[4]) / (pv[5] - pv[4])]
             fe = [(lo - pe[4]) / (pe[5] - pe[4]), (hi - pe[4]) / (pe[5] - pe[4])]
@@ -437,12 +441,19 @@ def contacts_of_every_pair(vrows, vown, erows, eown, nxt, eps, scale):
     return found
 
 
-@settings(max_examples=40, deadline=None)
-@given(st.integers(0, 2**32 - 1), st.sampled_from([1, 4]))
-def test_the_sweep_finds_the_contacts_of_every_pair_of_pieces(seed, slabs):
+def on_a_grid(m, step=0.25):
+    """The same morph with every knot's position rounded to a grid: boxes that start,
+    end and meet at equal coordinates, as axis-aligned outlines have."""
+    pts = np.round(m.paths.points / step) * step
+    return PathMorph(pts[:, 0], pts[:, -1], VertexPaths(m.paths.times, pts), "linear")
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.sampled_from([1, 4]), st.booleans())
+def test_the_sweep_finds_the_contacts_of_every_pair_of_pieces(seed, slabs, grid):
     rng = np.random.default_rng(seed)
     m = stacked_and_resting_morph(rng) if seed % 2 else random_morph(rng, n=12, knots=3)
-    tables = pieces_of(m, slabs)
+    tables = pieces_of(on_a_grid(m) if grid else m, slabs, widen=not grid)
     t, v, e = piece_contacts(*tables)
     assert set(zip(t.tolist(), v.tolist(), e.tolist())) == contacts_of_every_pair(*tables)
 
