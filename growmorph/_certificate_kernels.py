@@ -26,7 +26,7 @@ import math
 
 import numpy as np
 
-from ._counting_sort import bucket_order_compiled, float_order_compiled
+from ._counting_sort import bucket_order_compiled, float_order_compiled, sort_run_compiled
 from ._jit import kernel
 from .tolerance import TINY
 
@@ -244,7 +244,7 @@ def pair_order(cv, ce, ct, m):
     """The order of contacts by vertex, then edge, then time (stable).
 
     Counting sorts by edge, then by vertex (keys below ``m``, few contacts
-    each), then each pair's run, of a few contacts, by insertion on time.
+    each), then each pair's run, of a few contacts, on time.
     """
     order = bucket_order_compiled(ce, m)[1]
     order = order[bucket_order_compiled(cv[order], m)[1]]
@@ -252,13 +252,7 @@ def pair_order(cv, ce, ct, m):
     for hi in range(1, len(order) + 1):
         if hi < len(order) and cv[order[hi]] == cv[order[lo]] and ce[order[hi]] == ce[order[lo]]:
             continue
-        for j in range(lo + 1, hi):
-            x = order[j]
-            h = j
-            while h > lo and ct[order[h - 1]] > ct[x]:
-                order[h] = order[h - 1]
-                h -= 1
-            order[h] = x
+        sort_run_compiled(order, lo, hi, ct)
         lo = hi
     return order
 

@@ -14,7 +14,7 @@ import numpy as np
 
 from ._jit import kernel
 
-__all__ = ["bucket_order_compiled", "float_order_compiled"]
+__all__ = ["bucket_order_compiled", "float_order_compiled", "sort_run_compiled"]
 
 
 def bucket_order(keys, count):
@@ -49,14 +49,38 @@ bucket_order_compiled = kernel(bucket_order)
 INSERTION_MOVES = 8
 
 
+def sort_run(order, first, last, keys):
+    """Sort ``order[first:last]`` in place by ``keys[order]``, stable.
+
+    By insertion, or by a merge sort once the insertion has moved items more
+    than :data:`INSERTION_MOVES` places each (runs of a few items, or items
+    nearly in order, are the common case).
+    """
+    budget = INSERTION_MOVES * (last - first)
+    for j in range(first + 1, last):
+        item = order[j]
+        h = j
+        while h > first and keys[order[h - 1]] > keys[item]:
+            order[h] = order[h - 1]
+            h -= 1
+        order[h] = item
+        budget -= j - h
+        if budget < 0:  # stable so far: a stable sort of this state is the answer
+            run = order[first:last]
+            order[first:last] = run[np.argsort(keys[run], kind="mergesort")]
+            return
+
+
+sort_run_compiled = kernel(sort_run)
+
+
 def float_order(keys):
     """The indices that sort ``keys``, stable: ``np.argsort(keys, kind="stable")``.
 
     The finite keys are counted into ``len(keys)`` buckets of equal width
     between the smallest and the largest, and each bucket is sorted by
-    insertion, or by a merge sort once the insertion has moved keys more
-    than :data:`INSERTION_MOVES` places each; infinities and NaN go first
-    (-inf) and last (+inf, then NaN), as numpy puts them.
+    :func:`sort_run`; infinities and NaN go first (-inf) and last (+inf,
+    then NaN), as numpy puts them.
 
     Examples
     --------
@@ -85,20 +109,7 @@ def float_order(keys):
             ids[i] = 1 + (min(int(f * n), n - 1) if f >= 0 else 0)
     start, order = bucket_order_compiled(ids, n + 3)
     for b in range(1, n + 1):
-        first, last = start[b], start[b + 1]
-        budget = INSERTION_MOVES * (last - first)
-        for j in range(first + 1, last):
-            item = order[j]
-            h = j
-            while h > first and keys[order[h - 1]] > keys[item]:
-                order[h] = order[h - 1]
-                h -= 1
-            order[h] = item
-            budget -= j - h
-            if budget < 0:  # stable so far: a stable sort of this state is the answer
-                run = order[first:last]
-                order[first:last] = run[np.argsort(keys[run], kind="mergesort")]
-                break
+        sort_run_compiled(order, start[b], start[b + 1], keys)
     return order
 
 

@@ -5,7 +5,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from growmorph._counting_sort import INSERTION_MOVES, bucket_order_compiled, float_order_compiled
+from growmorph._counting_sort import (INSERTION_MOVES, bucket_order_compiled, float_order_compiled,
+                                      sort_run_compiled)
 
 SPECIAL = st.sampled_from([np.nan, np.inf, -np.inf, 0.0, -0.0, 1e308, -1e308, 5e-324])
 
@@ -45,3 +46,16 @@ def test_bucket_order_is_a_stable_sort_by_key(keys):
     start, order = bucket_order_compiled(keys, 10)
     assert order.tolist() == np.argsort(keys, kind="stable").tolist()
     assert start.tolist() == [int((keys < k).sum()) for k in range(11)]
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.lists(st.floats(-5, 5), max_size=60), st.integers(0, 60), st.integers(0, 60))
+def test_sort_run_sorts_its_run_stably_and_leaves_the_rest(keys, a, b):
+    keys = np.array(keys, dtype=np.float64)
+    first, last = sorted((min(a, len(keys)), min(b, len(keys))))
+    order = np.arange(len(keys))[::-1].copy()
+    want = order.copy()
+    run = want[first:last]
+    want[first:last] = run[np.argsort(keys[run], kind="stable")]
+    sort_run_compiled(order, first, last, keys)
+    assert order.tolist() == want.tolist()
