@@ -89,7 +89,7 @@ class _Scan:
 
 
 def first_failure(test, ts, side_job=None, chunk: int = CHUNK, threads: int | None = None,
-                  before=None):
+                  check=None):
     """The first time in ``ts`` at which ``test`` fails, before the bound ``side_job`` gives.
 
     Parameters
@@ -106,12 +106,14 @@ def first_failure(test, ts, side_job=None, chunk: int = CHUNK, threads: int | No
     threads : int, optional
         1 runs everything on the calling thread; default: 2 when this
         process may use more than one core.
-    before : callable, optional
-        ``before() -> bool``, run on the calling thread once the side job
-        has been handed to the helper (so that the helper's start, a wake-up
-        of a sleeping thread, overlaps it), or first of all on one thread.
-        True stops everything: no time is tested, the side job's result is
-        not waited for, and the answer is ``(None, None, None)``.
+    check : callable, optional
+        ``check() -> bool``, one more test, run once on the calling thread:
+        on one thread first of all (a failure then costs nothing more); on
+        two after the calling thread's share of the frames, while the helper
+        may still be in the side job. Not before: the helper needs the GIL
+        to start, and Python work on the calling thread would hold it up
+        (the frames' calls drop it often). True stops everything: the helper
+        takes no more frames and the answer is ``(None, None, None)``.
 
     Returns
     -------
@@ -138,12 +140,14 @@ def first_failure(test, ts, side_job=None, chunk: int = CHUNK, threads: int | No
             return bound
 
         job = _helper().submit(helper)
-        if before is not None and before():
-            return None, None, None
         scan.run()
+        if check is not None and check():
+            scan.limit(-np.inf)  # the helper takes no more frames
+            job.result()
+            return None, None, None
         bound = job.result()
     else:
-        if before is not None and before():
+        if check is not None and check():
             return None, None, None
         bound = side()
         scan.run()

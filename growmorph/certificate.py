@@ -324,11 +324,11 @@ def validity(morph, frames: int = 201, threads: int | None = None) -> Validity:
         return endpoints[0] is not None
 
     # the crossing search and the sampled frames side by side (two cores),
-    # the endpoints tested while the search starts: frames at or after the
-    # first crossing need no test, and wrong endpoints none at all
+    # the endpoints tested too: frames at or after the first crossing need
+    # no test, and with wrong endpoints the answer is theirs
     t_cross, bad, reason = first_failure(_rings_test(morph) if several else _ring_test(morph),
                                          ts, _crossing_search(morph, frames), threads=threads,
-                                         before=wrong_endpoints)
+                                         check=wrong_endpoints)
     if endpoints[0] is not None:
         return Validity(False, endpoints[0], None, endpoints[1])
     t_bad = None if bad is None else float(ts[bad])

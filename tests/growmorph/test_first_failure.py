@@ -75,32 +75,32 @@ def test_two_threads_test_every_chunk_once_and_the_side_job_runs_on_the_helper()
 
 
 @pytest.mark.parametrize("threads", [1, 2])
-def test_a_before_that_says_stop_stops_everything_and_one_that_does_not_changes_nothing(threads):
+def test_a_check_that_says_stop_stops_everything_and_one_that_does_not_changes_nothing(threads):
     calls, order = [], []
-    release = threading.Event()
 
-    def before(stop):
+    def check(stop):
         def run():
-            order.append(("before", threading.current_thread() is threading.main_thread()))
+            order.append(("check", threading.current_thread() is threading.main_thread(),
+                          len(calls)))
             return stop
         return run
 
     def side():
-        order.append(("side", None))
-        release.wait(10)  # the helper is still busy when before answers
-        return 0.5
+        order.append(("side", None, None))
+        return None
 
-    got = first_failure(failing_at([40], calls), TS, side, chunk=10, threads=threads,
-                        before=before(True))
-    release.set()
-    assert got == (None, None, None) and calls == []  # no frame tested
-    # on the calling thread; on one thread first of all, so that a stop costs nothing
-    assert ("before", True) in order
-    if threads == 1:
-        assert order == [("before", True)]
+    got = first_failure(failing_at([], calls), TS, side, chunk=10, threads=threads,
+                        check=check(True))
+    assert got == (None, None, None)
+    checks = [o for o in order if o[0] == "check"]
+    assert len(checks) == 1 and checks[0][1]  # once, on the calling thread
+    if threads == 1:  # first of all: nothing else ran
+        assert order == [("check", True, 0)] and calls == []
+    else:  # after the calling thread's share of the frames; the helper stops taking more
+        assert checks[0][2] >= 1 and len(calls) <= len(range(0, len(TS), 10))
     calls.clear()
     got = first_failure(failing_at([40, 70], calls), TS, lambda: 0.5, chunk=10, threads=threads,
-                        before=before(False))
+                        check=check(False))
     assert got == (0.5, 40, "frame 40")
     assert got == first_failure(failing_at([40, 70]), TS, lambda: 0.5, chunk=10, threads=threads)
 
