@@ -112,8 +112,8 @@ def first_failure(test, ts, side_job=None, chunk: int = CHUNK, threads: int | No
         two after the calling thread's share of the frames, while the helper
         may still be in the side job. Not before: the helper needs the GIL
         to start, and Python work on the calling thread would hold it up
-        (the frames' calls drop it often). True stops everything: the helper
-        takes no more frames and the answer is ``(None, None, None)``.
+        (the frames' calls drop it often). True makes the answer
+        ``(None, None, None)``, once the helper is done.
 
     Returns
     -------
@@ -142,8 +142,7 @@ def first_failure(test, ts, side_job=None, chunk: int = CHUNK, threads: int | No
         job = _helper().submit(helper)
         scan.run()
         if check is not None and check():
-            scan.limit(-np.inf)  # the helper takes no more frames
-            job.result()
+            job.result()  # no work left behind (and the side job's errors still surface)
             return None, None, None
         bound = job.result()
     else:

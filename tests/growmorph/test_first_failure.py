@@ -96,8 +96,8 @@ def test_a_check_that_says_stop_stops_everything_and_one_that_does_not_changes_n
     assert len(checks) == 1 and checks[0][1]  # once, on the calling thread
     if threads == 1:  # first of all: nothing else ran
         assert order == [("check", True, 0)] and calls == []
-    else:  # after the calling thread's share of the frames; the helper stops taking more
-        assert checks[0][2] >= 1 and len(calls) <= len(range(0, len(TS), 10))
+    else:  # after the calling thread's share of the frames, and the helper is done
+        assert checks[0][2] >= 1 and ("side", None, None) in order
     calls.clear()
     got = first_failure(failing_at([40, 70], calls), TS, lambda: 0.5, chunk=10, threads=threads,
                         check=check(False))
