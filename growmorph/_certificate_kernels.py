@@ -344,6 +344,16 @@ def edge_pieces(times, xs, ys, counts, nxt, grid, shift, eps):
 edge_pieces_compiled = kernel(edge_pieces)
 
 
+def grown(values, n, cap):
+    """A copy of ``values[:n]`` with room for ``cap`` items."""
+    out = np.empty(cap, values.dtype)
+    out[:n] = values[:n]
+    return out
+
+
+grown_compiled = kernel(grown)
+
+
 def piece_contacts(vp, vown, ep, eown, nxt, eps, scale):
     """``(t, v, e)``: the roots of every vertex piece against every edge piece near it.
 
@@ -445,16 +455,6 @@ def piece_contacts(vp, vown, ep, eown, nxt, eps, scale):
 
 
 piece_contacts_compiled = kernel(piece_contacts)
-
-
-def grown(values, n, cap):
-    """A copy of ``values[:n]`` with room for ``cap`` items."""
-    out = np.empty(cap, values.dtype)
-    out[:n] = values[:n]
-    return out
-
-
-grown_compiled = kernel(grown)
 
 
 def crossings_after(ct, cv, ce, times, xs, ys, counts, nxt, prv, eps):
