@@ -250,12 +250,21 @@ def cmd_demo(args):
         args.png = out / f"{name}.png"
         args.json = None
         args.decomposition = out / f"{name}-decomposition.svg"
-        print(f"{name}: {about} ({options['method']} growing)")
+        print(f"{name}: {about} ({_how_grown(m, options['method'])})")
         written = _write_outputs(m, args)
         warn_uncertified(m)
         for path in written:
             print(f"  {path}")
     return 0
+
+
+def _how_grown(m, method: str) -> str:
+    """How a demo's morph grows, for its line: the method, or what auto chose."""
+    if method != "auto":
+        return f"{method} growing"
+    chosen = sorted(set(m.meta.get("part_methods", {}).values()))
+    schedule = m.meta.get("schedule", "")
+    return f"auto: {', '.join(chosen) or 'no parts'} growing, {schedule}".rstrip(", ")
 
 
 def _make_folder(out: Path):

@@ -73,7 +73,7 @@ def spiral_arm(turns: float = 1.0, n: int = 60, width: float = 0.1, disc: int = 
 #: name -> (function returning (source, target), morph options, description)
 EXAMPLES = {
     "tentacles": (lambda: (seed(), tentacles()),
-                  {"method": "half-line", "schedule": "sequential"},
+                  {"method": "auto"},
                   "a seed grows five curling tentacles"),
     "horns": (lambda: (seed(), horns()), {"method": "projection"}, "a head grows two horns"),
     "spiral": (spiral_arm, {"method": "perimeter"}, "a disc grows a spiral arm"),

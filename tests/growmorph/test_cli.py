@@ -26,6 +26,19 @@ def test_demo_writes_svg_gif_png(tmp_path):
         assert (tmp_path / name).stat().st_size > 0, name
 
 
+def test_every_demo_is_certified_and_says_so_without_a_warning(tmp_path, capsys):
+    # the README's first command: its example must not warn about itself
+    assert main(["demo", "--example", "all", "--out", str(tmp_path), "--frames", "6",
+                 "--size", "60"]) == 0
+    out, err = capsys.readouterr()
+    assert not any("warning" in line for line in said(err)), err
+    assert "tentacles: a seed grows five curling tentacles (auto: geodesic growing" in out
+    from growmorph.examples import EXAMPLES, example_pair
+    for name, (_, options, _) in EXAMPLES.items():
+        m = growmorph.morph(*example_pair(name), **options)
+        assert m.meta["certified"], name
+
+
 def test_morph_the_example_files(tmp_path):
     out = tmp_path / "m.svg"
     res = run("morph", EXAMPLES / "horns-source.svg", EXAMPLES / "horns-target.svg",
