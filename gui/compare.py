@@ -39,6 +39,10 @@ class CompareView(QWidget):
             self._stale = True
         self.redraw()
 
+    def showEvent(self, event):
+        super().showEvent(event)
+        self.redraw()  # what changed while hidden
+
     @property
     def morph(self):
         if self._stale:
@@ -54,6 +58,10 @@ class CompareView(QWidget):
         return self._morph
 
     def redraw(self):
+        """Draw the second method's frame at the model's time; hidden, nothing is
+        morphed (an edit only marks the morph stale: it runs on the UI thread)."""
+        if not self.isVisible():
+            return
         scene = self.view.scene()
         scene.clear()
         m = self.morph

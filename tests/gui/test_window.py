@@ -239,6 +239,31 @@ def test_side_by_side_follows_time_and_its_own_method(window):
     assert not cmp.isVisible()
 
 
+def test_the_hidden_side_by_side_view_morphs_nothing_until_shown(window, monkeypatch):
+    import gui.compare
+
+    cmp = window.compare
+    calls = []
+    real = gui.compare.growmorph.morph
+    # growmorph.morph as the side-by-side view calls it (the editor's own
+    # morphs, with its default method, go to the recompute worker)
+    monkeypatch.setattr(gui.compare.growmorph, "morph",
+                        lambda *a, **k: (k.get("method") == "linear" and calls.append("linear"))
+                        or real(*a, **k))
+    assert not cmp.isVisible()
+    for step in range(5):
+        window.model.move("target", 0.1, 0.0)
+    window.model.set_time(0.3)
+    assert calls == []  # edits while hidden only mark it stale
+    window.toggle_compare(True)
+    assert calls == ["linear"]  # one morph, of the pair as it is now
+    np.testing.assert_allclose(cmp.morph.at(1.0).mean(axis=0),
+                               window.model.placed("target").mean(axis=0), atol=1e-9)
+    window.model.move("target", 0.1, 0.0)
+    assert calls == ["linear", "linear"]  # shown, it follows every edit
+    window.toggle_compare(False)
+
+
 def test_crossing_frames_are_marked_on_the_timeline(window):
     from growmorph.examples import example_pair
 
