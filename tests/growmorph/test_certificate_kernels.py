@@ -466,7 +466,9 @@ def test_piece_tables_are_sorted_by_their_boxes_left_side_and_keep_every_moving_
         assert (rows[:, 0] <= rows[:, 2]).all() and (rows[:, 1] <= rows[:, 3]).all()
     assert vrows.shape[1] == VERTEX_ROW and erows.shape[1] == EDGE_ROW
     # no edge piece of zero length at both ends, and every vertex has pieces covering [0, 1]
-    assert ((erows[:, 6:8] != erows[:, 10:12]).any(1) | (erows[:, 8:10] != erows[:, 12:14]).any(1)).all()
+    starts_apart = (erows[:, 6:8] != erows[:, 10:12]).any(1)
+    ends_apart = (erows[:, 8:10] != erows[:, 12:14]).any(1)
+    assert (starts_apart | ends_apart).all()
     for v in range(len(m.paths)):
         mine = vrows[vown == v]
         spans = sorted(zip(mine[:, 4], mine[:, 5]))
@@ -475,8 +477,8 @@ def test_piece_tables_are_sorted_by_their_boxes_left_side_and_keep_every_moving_
 
 
 @settings(max_examples=100, deadline=None)
-@given(st.lists(st.tuples(st.integers(0, 5), st.integers(0, 5), st.sampled_from([0.0, 0.25, 0.5, 1.0])),
-                max_size=40))
+@given(st.lists(st.tuples(st.integers(0, 5), st.integers(0, 5),
+                          st.sampled_from([0.0, 0.25, 0.5, 1.0])), max_size=40))
 def test_contacts_are_ordered_by_vertex_edge_and_time_stably(rows):
     cv = np.array([r[0] for r in rows], np.int64)
     ce = np.array([r[1] for r in rows], np.int64)

@@ -5,8 +5,12 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from growmorph._counting_sort import (INSERTION_MOVES, bucket_order_compiled, float_order_compiled,
-                                      sort_run_compiled)
+from growmorph._counting_sort import (
+    INSERTION_MOVES,
+    bucket_order_compiled,
+    float_order_compiled,
+    sort_run_compiled,
+)
 
 SPECIAL = st.sampled_from([np.nan, np.inf, -np.inf, 0.0, -0.0, 1e308, -1e308, 5e-324])
 

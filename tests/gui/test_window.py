@@ -251,7 +251,7 @@ def test_the_hidden_side_by_side_view_morphs_nothing_until_shown(window, monkeyp
                         lambda *a, **k: (k.get("method") == "linear" and calls.append("linear"))
                         or real(*a, **k))
     assert not cmp.isVisible()
-    for step in range(5):
+    for _ in range(5):
         window.model.move("target", 0.1, 0.0)
     window.model.set_time(0.3)
     assert calls == []  # edits while hidden only mark it stale
