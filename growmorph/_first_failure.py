@@ -20,7 +20,7 @@ then spares the frames after it) and the chunks follow in order.
 
 import os
 import threading
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import ThreadPoolExecutor, wait
 
 import numpy as np
 
@@ -113,7 +113,9 @@ def first_failure(test, ts, side_job=None, chunk: int = CHUNK, threads: int | No
         may still be in the side job. Not before: the helper needs the GIL
         to start, and Python work on the calling thread would hold it up
         (the frames' calls drop it often). True makes the answer
-        ``(None, None, None)``, once the helper is done.
+        ``(None, None, None)``, once the helper is done, on one thread or two
+        (an error of the side job then does not count: on one thread it
+        never runs).
 
     Returns
     -------
@@ -140,9 +142,15 @@ def first_failure(test, ts, side_job=None, chunk: int = CHUNK, threads: int | No
             return bound
 
         job = _helper().submit(helper)
-        scan.run()
-        if check is not None and check():
-            job.result()  # no work left behind (and the side job's errors still surface)
+        try:
+            scan.run()
+            stop = check is not None and check()
+        except BaseException:
+            scan.limit(-np.inf)  # the helper takes no more frames; this error is the answer
+            wait([job])
+            raise
+        if stop:  # the check's answer, whatever the side job does (as on one thread)
+            wait([job])  # no work left behind
             return None, None, None
         bound = job.result()
     else:

@@ -263,8 +263,8 @@ def _how_grown(m, method: str) -> str:
     if method != "auto":
         return f"{method} growing"
     chosen = sorted(set(m.meta.get("part_methods", {}).values()))
-    schedule = m.meta.get("schedule", "")
-    return f"auto: {', '.join(chosen) or 'no parts'} growing, {schedule}".rstrip(", ")
+    words = [f"auto: {', '.join(chosen) or 'no parts'} growing", m.meta.get("schedule", "")]
+    return ", ".join(w for w in words if w)
 
 
 def _make_folder(out: Path):

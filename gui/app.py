@@ -390,10 +390,8 @@ class MainWindow(QMainWindow):
     def toggle_compare(self, on: bool):
         """Show or hide the same pair morphed by a second method, beside the canvas."""
         on = bool(on)
-        self.compare.setVisible(on)
+        self.compare.setVisible(on)  # shown, it draws (CompareView.showEvent)
         self.compare_action.setChecked(on)
-        if on:
-            self.compare.redraw()
 
     def _set_onion(self, on):
         self.canvas.onion = 2 if on else 0

@@ -5,6 +5,7 @@ import os
 import subprocess
 import sys
 import textwrap
+from collections import Counter
 
 import numpy as np
 import pytest
@@ -418,7 +419,7 @@ def contacts_of_every_pair(vrows, vown, erows, eown, nxt, eps, scale):
     every pair tried: the oracle of the sweep (the narrow phase's arithmetic, written
     out once more). The boxes stay: far apart, an edge shrunk to a point has
     "roots" anywhere, which the look after would refuse."""
-    found = set()
+    found = Counter()
     roots = np.empty(2)
     for pv, v in zip(vrows, vown):
         for pe, e in zip(erows, eown):
@@ -437,7 +438,7 @@ def contacts_of_every_pair(vrows, vown, erows, eown, nxt, eps, scale):
             n = contacts(*q[0], *q[1], *a[0], *a[1], *b[0], *b[1], eps, scale, roots)
             for r in roots[:n]:
                 if r < 1.0 or hi >= 1.0:
-                    found.add((lo + r * (hi - lo), int(v), int(e)))
+                    found[(lo + r * (hi - lo), int(v), int(e))] += 1
     return found
 
 
@@ -455,7 +456,8 @@ def test_the_sweep_finds_the_contacts_of_every_pair_of_pieces(seed, slabs, grid)
     m = stacked_and_resting_morph(rng) if seed % 2 else random_morph(rng, n=12, knots=3)
     tables = pieces_of(on_a_grid(m) if grid else m, slabs, widen=not grid)
     t, v, e = piece_contacts(*tables)
-    assert set(zip(t.tolist(), v.tolist(), e.tolist())) == contacts_of_every_pair(*tables)
+    # each pair of pieces once: the same contacts, as many times each
+    assert Counter(zip(t.tolist(), v.tolist(), e.tolist())) == contacts_of_every_pair(*tables)
 
 
 def test_piece_tables_are_sorted_by_their_boxes_left_side_and_keep_every_moving_edge():
@@ -469,6 +471,22 @@ def test_piece_tables_are_sorted_by_their_boxes_left_side_and_keep_every_moving_
     starts_apart = (erows[:, 6:8] != erows[:, 10:12]).any(1)
     ends_apart = (erows[:, 8:10] != erows[:, 12:14]).any(1)
     assert (starts_apart | ends_apart).all()
+    # and every piece of an edge that has length at one of its ends is there:
+    # cut at both ends' knots and the grid, placed by numpy
+    t, x, y, c = simplify(m.paths.times, m.paths.points, m.paths.counts, scale)
+    nxt, _ = _ring_neighbours(m.rings, len(m.paths))
+
+    def at(i, s):
+        return np.interp(s, t[i, :c[i]], x[i, :c[i]]), np.interp(s, t[i, :c[i]], y[i, :c[i]])
+
+    want = Counter()
+    for a in range(len(m.paths)):
+        b = nxt[a]
+        cuts = np.unique(np.r_[t[a, :c[a]], t[b, :c[b]], np.linspace(0, 1, 5)].clip(0, 1))
+        for s0, s1 in zip(cuts[:-1], cuts[1:]):
+            if at(a, s0) != at(b, s0) or at(a, s1) != at(b, s1):
+                want[a] += 1
+    assert Counter(eown.tolist()) == want
     for v in range(len(m.paths)):
         mine = vrows[vown == v]
         spans = sorted(zip(mine[:, 4], mine[:, 5]))

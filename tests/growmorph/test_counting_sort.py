@@ -35,7 +35,7 @@ def test_float_order_on_keys_bunched_in_one_bucket(keys):
     assert float_order_compiled(keys).tolist() == np.argsort(keys, kind="stable").tolist()
 
 
-def test_the_insertion_budget_is_what_sends_a_reversed_bucket_to_the_merge_sort():
+def test_a_bucket_sorts_right_on_either_side_of_the_insertion_budget():
     # a reversed run of n keys needs n (n - 1) / 2 moves: within the budget
     # below 2 * INSERTION_MOVES + 1 keys, past it above; both sort right
     for n in (2 * INSERTION_MOVES, 2 * INSERTION_MOVES + 2, 200):
@@ -63,3 +63,10 @@ def test_sort_run_sorts_its_run_stably_and_leaves_the_rest(keys, a, b):
     want[first:last] = run[np.argsort(keys[run], kind="stable")]
     sort_run_compiled(order, first, last, keys)
     assert order.tolist() == want.tolist()
+
+
+def test_the_merge_sort_past_the_budget_keeps_equal_keys_in_their_order():
+    # triples of equal keys, reversed and bunched in one bucket: far past the
+    # budget, and only a stable sort keeps each triple in order
+    keys = np.r_[np.repeat(np.arange(30.0)[::-1], 3) * 1e-12, 1.0]
+    assert float_order_compiled(keys).tolist() == np.argsort(keys, kind="stable").tolist()

@@ -2,6 +2,7 @@
 
 import multiprocessing
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -103,6 +104,31 @@ def test_a_check_that_says_stop_stops_everything_and_one_that_does_not_changes_n
                         check=check(False))
     assert got == (0.5, 40, "frame 40")
     assert got == first_failure(failing_at([40, 70]), TS, lambda: 0.5, chunk=10, threads=threads)
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_a_stop_by_the_check_is_the_answer_even_if_the_side_job_fails(threads):
+    def side():
+        raise RuntimeError("the side job broke")
+
+    assert first_failure(failing_at([]), TS, side, threads=threads,
+                         check=lambda: True) == (None, None, None)
+
+
+def test_an_error_of_the_check_reaches_the_caller_once_the_helper_is_done():
+    done = threading.Event()
+
+    def side():
+        time.sleep(0.05)
+        done.set()
+        raise RuntimeError("the side job broke too")  # the caller's error is the check's
+
+    def check():
+        raise ValueError("the check broke")
+
+    with pytest.raises(ValueError, match="the check broke"):
+        first_failure(failing_at([]), TS, side, threads=2, check=check)
+    assert done.is_set()  # nothing left running behind the error
 
 
 @pytest.mark.parametrize("threads", [1, 2])
