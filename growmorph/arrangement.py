@@ -1,6 +1,8 @@
 """One noding of two boundaries, its faces, and which shape each face is in.
 
-Both outlines are noded together once (``shapely.node``) and polygonized.
+Both outlines are noded together once (``shapely.node``) and polygonized,
+or, when they cross in general position, overlaid by one compiled pass
+(:mod:`growmorph._crossing_faces`).
 Every face ring is then made of the same vertex coordinates, so shared
 vertices compare exactly: they get one integer id each, and faces become
 cycles of ids. Adjacency is read off the half-edges (a half-edge ``u -> v``
@@ -14,6 +16,7 @@ import numpy as np
 import shapely
 
 from ._arrangement_kernels import face_cycles_compiled
+from ._crossing_faces import crossing_faces_compiled
 
 __all__ = ["Arrangement", "arrange"]
 
@@ -135,14 +138,36 @@ def _interior_points(faces):
     return reps
 
 
+#: Edge pairs up to which two rings crossing in general position are overlaid by
+#: :mod:`growmorph._crossing_faces` rather than GEOS (it tries every pair).
+DIRECT_PAIRS = 20_000
+
+
 def arrange(ring_a, ring_b) -> Arrangement:
     """Node two rings together and classify the faces.
+
+    Two rings that cross in general position (no vertex on the other ring,
+    no shared edge, crossings apart; see :mod:`growmorph._crossing_faces`)
+    and have at most :data:`DIRECT_PAIRS` edge pairs are overlaid by one
+    compiled pass: GEOS's noding and polygonizing cost about 0.1 ms even for
+    small rings. Everything else goes to GEOS, as always.
 
     Parameters
     ----------
     ring_a, ring_b : (N, 2) float64
         Normalised rings (see :func:`growmorph.geometry.as_ring`).
     """
+    ok, coords, sizes, area, in_a, in_b = crossing_faces_compiled(
+        np.ascontiguousarray(ring_a, dtype=np.float64),
+        np.ascontiguousarray(ring_b, dtype=np.float64), DIRECT_PAIRS)
+    if ok:
+        cycles = face_cycles_compiled(coords, sizes, np.zeros(len(sizes), np.int64))
+        return Arrangement(*cycles, area=area, in_a=in_a, in_b=in_b)
+    return _geos_arrangement(ring_a, ring_b)
+
+
+def _geos_arrangement(ring_a, ring_b) -> Arrangement:
+    """:func:`arrange` by GEOS: noding, polygonizing, an interior point per face."""
     lines_a, lines_b = shapely.linearrings(ring_a), shapely.linearrings(ring_b)
     noded = shapely.node(shapely.multilinestrings([lines_a, lines_b]))
     # Shells counter-clockwise, holes clockwise: every face on the left of its half-edges.

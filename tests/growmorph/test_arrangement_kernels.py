@@ -5,7 +5,7 @@ import shapely
 from hypothesis import given, settings
 
 from growmorph._arrangement_kernels import face_cycles_compiled
-from growmorph.arrangement import arrange
+from growmorph.arrangement import _geos_arrangement, arrange
 from growmorph.geometry import as_ring
 
 from ..conftest import overlapping_polygons, square, star
@@ -48,7 +48,11 @@ def geos_faces(a, b):
 
 
 def assert_same_as_dictionary(a, b):
-    arr = arrange(a, b)
+    # GEOS's faces as the dictionary code had them; the direct overlay of
+    # crossing rings (growmorph._crossing_faces) is compared with them in
+    # assert_same_faces, up to the order of faces and where cycles start
+    arr = _geos_arrangement(a, b)
+    assert_same_faces(arrange(a, b), arr)
     points, shells, holes, owner, half_edges = dictionary_faces(*geos_faces(a, b))
     assert points.tobytes() == arr.points.tobytes()
     assert [s.tolist() for s in shells] == [s.tolist() for s in arr.shells]
@@ -60,6 +64,38 @@ def assert_same_as_dictionary(a, b):
     assert arr.twin_face.tolist() == [owner.get((v, u), -1) for u, v in zip(tails, heads)]
     assert arr.face.tolist() == [owner[(u, v)] for u, v in zip(tails, heads)]
     assert not arr.repeated
+
+
+def assert_same_faces(arr, ref):
+    """The same points, and the same faces (cycles of the same points up to their
+    start, in a, in b, area to rounding) in any order."""
+    assert {tuple(p) for p in arr.points} == {tuple(p) for p in ref.points}
+    assert len(arr.points) == len(ref.points)
+
+    def rows(x):
+        out = []
+        for f, shell in enumerate(x.shells):
+            cycle = [tuple(x.points[v]) for v in shell]
+            k = cycle.index(min(cycle))
+            holes = sorted(tuple(sorted(tuple(x.points[v]) for v in h)) for h in x.holes[f])
+            out.append((tuple(cycle[k:] + cycle[:k]), tuple(holes), bool(x.in_a[f]),
+                        bool(x.in_b[f]), float(x.area[f])))
+        return sorted(out)
+
+    mine, theirs = rows(arr), rows(ref)
+    assert [r[:4] for r in mine] == [r[:4] for r in theirs]
+    np.testing.assert_allclose([r[4] for r in mine], [r[4] for r in theirs], rtol=1e-9,
+                               atol=1e-13 * ref.area.sum())
+    # the half-edges' twins agree: the same faces either side of every edge
+    def sides(x):
+        key = {}
+        for f, (cycle, *_rest) in enumerate(rows(x)):
+            for u, v in zip(cycle, cycle[1:] + cycle[:1]):
+                key[(u, v)] = f
+        return key
+
+    assert sides(arr) == sides(ref)
+    assert arr.repeated == ref.repeated
 
 
 def test_two_squares_known_faces():
