@@ -142,3 +142,27 @@ def test_the_direct_arrangement_gives_geos_points_and_faces_on_real_outlines(dev
         assert {tuple(p) for p in got[1]} == {tuple(p) for p in noded}, pair["name"]
         assert same_faces(faces(got), geos_faces(a, b)), pair["name"]
     assert taken >= len(dev_pairs) // 2
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.floats(-50, 50), st.floats(-50, 50), st.floats(0.01, 0.99), st.integers(-1, 1))
+def test_nearly_collinear_points_get_no_sign_or_the_exact_one(bx, by, t, nudge):
+    # c on the line a -> b but for its rounding (and an ulp more or less): where
+    # the floating-point value has the wrong sign, orientation must say it cannot tell
+    ax, ay = 0.5, 0.25
+    cx, cy = ax + t * (bx - ax), ay + t * (by - ay)
+    cy = float(np.nextafter(cy, np.inf * nudge)) if nudge else cy
+    sign, _ = orientation(ax, ay, bx, by, cx, cy)
+    a, b, c = (tuple(map(Fraction, p)) for p in ((ax, ay), (bx, by), (cx, cy)))
+    exact = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+    assert sign == 0 or sign == (1 if exact > 0 else -1)
+
+
+def test_small_faces_far_from_the_origin_keep_their_area():
+    # squares of side 1e-3, a thousand units out: summed from the first vertex,
+    # the areas keep their digits
+    a = as_ring(square(1000.0, 1000.0, 1e-3))
+    b = as_ring(square(1000.0 + 5e-4, 1000.0 + 5e-4, 1e-3))
+    ok, coords, sizes, area, in_a, in_b = crossing_faces(a, b, MANY)
+    assert ok
+    np.testing.assert_allclose(sorted(area), [0.25e-6, 0.75e-6, 0.75e-6], rtol=1e-9)
