@@ -6,7 +6,7 @@ from fractions import Fraction
 import numpy as np
 import pytest
 import shapely
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from growmorph._crossing_faces import crossing_faces_compiled as crossing_faces
@@ -144,8 +144,17 @@ def test_the_direct_arrangement_gives_geos_points_and_faces_on_real_outlines(dev
     assert taken >= len(dev_pairs) // 2
 
 
+# points found where the floating-point orientation of c against a -> b has the wrong sign
+WRONG_SIGN = [(-31.608486234474586, -5.199978485268474, 0.8274202666275065, 0),
+              (-31.766279195089243, 27.795774164493636, 0.2661559280453243, 0),
+              (-31.50784725725425, -5.965225465693393, 0.05497907220557196, 0)]
+
+
 @settings(max_examples=300, deadline=None)
 @given(st.floats(-50, 50), st.floats(-50, 50), st.floats(0.01, 0.99), st.integers(-1, 1))
+@example(*WRONG_SIGN[0])
+@example(*WRONG_SIGN[1])
+@example(*WRONG_SIGN[2])
 def test_nearly_collinear_points_get_no_sign_or_the_exact_one(bx, by, t, nudge):
     # c on the line a -> b but for its rounding (and an ulp more or less): where
     # the floating-point value has the wrong sign, orientation must say it cannot tell
