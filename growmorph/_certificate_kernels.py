@@ -27,6 +27,7 @@ import math
 import numpy as np
 
 from ._counting_sort import bucket_order_compiled, float_order_compiled, sort_run_compiled
+from ._growable import grown_compiled
 from ._jit import kernel
 from .tolerance import TINY
 
@@ -342,16 +343,6 @@ def edge_pieces(times, xs, ys, counts, nxt, grid, shift, eps):
 
 
 edge_pieces_compiled = kernel(edge_pieces)
-
-
-def grown(values, n, cap):
-    """A copy of ``values[:n]`` with room for ``cap`` items."""
-    out = np.empty(cap, values.dtype)
-    out[:n] = values[:n]
-    return out
-
-
-grown_compiled = kernel(grown)
 
 
 def piece_contacts(vp, vown, ep, eown, nxt, eps, scale):

@@ -35,6 +35,7 @@ compiled at import by :func:`growmorph._jit.kernel`.
 
 import numpy as np
 
+from ._growable import grown_compiled
 from ._jit import kernel
 
 __all__ = ["crossing_faces_compiled"]
@@ -204,10 +205,10 @@ def crossing_faces(a, b, max_pairs):
                 return empty
             if nc == cap:
                 cap *= 2
-                ci, cj, cw = _grown_compiled(ci, nc, cap), _grown_compiled(cj, nc, cap), \
-                    _grown_compiled(cw, nc, cap)
-                ct, cs = _grown_compiled(ct, nc, cap), _grown_compiled(cs, nc, cap)
-                cx, cy = _grown_compiled(cx, nc, cap), _grown_compiled(cy, nc, cap)
+                ci, cj, cw = grown_compiled(ci, nc, cap), grown_compiled(cj, nc, cap), \
+                    grown_compiled(cw, nc, cap)
+                ct, cs = grown_compiled(ct, nc, cap), grown_compiled(cs, nc, cap)
+                cx, cy = grown_compiled(cx, nc, cap), grown_compiled(cy, nc, cap)
             ci[nc], cj[nc], ct[nc], cs[nc] = i, j, t, s
             cx[nc], cy[nc] = crossing_point_compiled(ax, ay, bx, by, px, py, qx, qy)
             cw[nc] = 1 if s1 < 0 else -1  # b's edge goes from a's right to its left: +1
@@ -387,16 +388,6 @@ def _distinct(xs, ys):
 
 
 _distinct_compiled = kernel(_distinct)
-
-
-def _grown(values, n, cap):
-    """A copy of ``values[:n]`` with room for ``cap`` items."""
-    out = np.empty(cap, values.dtype)
-    out[:n] = values[:n]
-    return out
-
-
-_grown_compiled = kernel(_grown)
 
 
 crossing_faces_compiled = kernel(crossing_faces)
