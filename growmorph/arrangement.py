@@ -139,8 +139,11 @@ def _interior_points(faces):
 
 
 #: Edge pairs up to which two rings crossing in general position are overlaid by
-#: :mod:`growmorph._crossing_faces` rather than GEOS (it tries every pair).
-DIRECT_PAIRS = 20_000
+#: :mod:`growmorph._crossing_faces` rather than GEOS. It tries every pair: with
+#: two crossings (GEOS's best case) it is as fast as GEOS near 400 vertices a
+#: ring, with many crossings 20-40x faster at any size
+#: (``benchmarks/bench_arrangement.py``).
+DIRECT_PAIRS = 160_000
 
 
 def arrange(ring_a, ring_b) -> Arrangement:
@@ -150,7 +153,8 @@ def arrange(ring_a, ring_b) -> Arrangement:
     no shared edge, crossings apart; see :mod:`growmorph._crossing_faces`)
     and have at most :data:`DIRECT_PAIRS` edge pairs are overlaid by one
     compiled pass: GEOS's noding and polygonizing cost about 0.1 ms even for
-    small rings. Everything else goes to GEOS, as always.
+    small rings, and grow fast with the crossings. Everything else goes to
+    GEOS, as always.
 
     Parameters
     ----------
