@@ -64,8 +64,8 @@ def main():
         for a, b in pairs:
             a, b = as_ring(a), as_ring(b)
             ok = crossing_faces_compiled(a, b, 10**12)[0]
-            direct = median_ms(lambda: crossing_faces_compiled(a, b, 10**12), args.runs)
-            geos = median_ms(lambda: arrangement._geos_arrangement(a, b), args.runs)
+            direct = median_ms(lambda a=a, b=b: crossing_faces_compiled(a, b, 10**12), args.runs)
+            geos = median_ms(lambda a=a, b=b: arrangement._geos_arrangement(a, b), args.runs)
             note = "" if ok else " (not general: GEOS)"
             print(f"{name:30} {len(a) + len(b):9d} {len(a) * len(b):11d} {direct:8.3f} "
                   f"{geos:8.3f} {geos / direct:13.1f}x{note}")
