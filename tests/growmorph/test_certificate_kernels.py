@@ -332,9 +332,9 @@ def test_a_vertex_that_starts_on_an_edge_and_crosses_it_later_in_the_same_piece(
     assert not hits[(ts > 0.001) & (ts < 0.199)].any() and hits[(ts > 0.201) & (ts < 0.25)].all()
 
 
-def test_thousands_of_contacts_are_all_kept():
-    # a circle turned inside out through its centre: every chord crosses every
-    # other, far more contacts than the search starts room for
+def test_a_circle_turned_inside_out_crosses_where_dense_sampling_finds_it():
+    # a circle turned inside out through its centre: a crossing among a few
+    # hundred contacts (the room for more is tested with spinning_star below)
     n = 150
     a = np.linspace(0, 2 * np.pi, n, endpoint=False)
     start = np.column_stack([np.cos(a), np.sin(a)])
@@ -559,3 +559,23 @@ def test_the_look_after_steps_past_a_next_root_closer_than_rounding():
     t, v, e, after = look([t0, np.nextafter(t0, 1.0)], [2, 2], [3, 3])
     assert t.tolist() == [t0, np.nextafter(t0, 1.0)]
     assert t0 < after[0] <= t0 + 2e-9 and t[1] < after[1] <= t[1] + 1e-6
+
+
+def spinning_star(n=30, knots=40, turns=4.0):
+    """A star whose inner vertices spin four turns around the centre: each sweeps
+    past every outer edge again and again (1680 contacts)."""
+    a = np.linspace(0, 2 * np.pi, n, endpoint=False)
+    ts = np.linspace(0, 1, knots)
+    r = np.where(np.arange(n) % 2 == 0, 1.0, 0.5)
+    spin = np.where(np.arange(n) % 2 == 0, 0.0, 2 * np.pi * turns)
+    angle = a[:, None] + spin[:, None] * ts[None]
+    pts = np.stack([r[:, None] * np.cos(angle), r[:, None] * np.sin(angle)], axis=2)
+    return PathMorph(pts[:, 0], pts[:, -1], VertexPaths(np.tile(ts, (n, 1)), pts), "linear")
+
+
+def test_more_contacts_than_the_first_room_are_all_kept():
+    # the sweep starts with room for 1024 contacts and grows it: none lost or changed
+    tables = pieces_of(spinning_star())
+    t, v, e = piece_contacts(*tables)
+    assert len(t) > 1024
+    assert Counter(zip(t.tolist(), v.tolist(), e.tolist())) == contacts_of_every_pair(*tables)
