@@ -161,9 +161,14 @@ def common_offset(source, target):
     if not (math.isfinite(size) and size > 0):
         return None
     q = _power_of_two_at_least(size)
-    # halves first: no overflow near the largest floats; round() ties to even, as np.round
-    c = [round(m / q) * q if abs(m) >= FAR * q else 0.0 for m in (x0 / 2 + x1 / 2,
-                                                               y0 / 2 + y1 / 2)]
+    # halves first: no overflow near the largest floats
+    centre = (x0 / 2 + x1 / 2, y0 / 2 + y1 / 2)
+    if not all(math.isfinite(m / q) for m in centre):
+        # a shape some 2^1000 times smaller than its distance from the origin: far
+        # below the rounding of its own coordinates, nothing to keep; left as it is
+        return None
+    # round() ties to even, as np.round
+    c = [round(m / q) * q if abs(m) >= FAR * q else 0.0 for m in centre]
     return None if c == [0.0, 0.0] else np.array(c, dtype=np.float64)
 
 

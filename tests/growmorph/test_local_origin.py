@@ -7,7 +7,7 @@ from fractions import Fraction
 import numpy as np
 import pytest
 import shapely
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from shapely import affinity
 from shapely.geometry import MultiPolygon, Polygon
@@ -112,6 +112,7 @@ coordinate = st.floats(-1.0, 1.0, allow_nan=False)
 @settings(max_examples=300, deadline=None)
 @given(st.lists(st.tuples(coordinate, coordinate), min_size=3, max_size=12),
        st.floats(1e-6, 1e6), st.floats(-1e300, 1e300), st.floats(-1e300, 1e300))
+@example([(0.0, 0.0), (0.0, 0.0), (1.6056044645359118e-118, 0.0)], 1.0, 0.0, 3.56440673251734e190)
 def test_translating_to_the_local_origin_is_exact(unit, size, x0, y0):
     """Every input coordinate minus ``c`` is the exact difference, and adding ``c``
     back gives the coordinate bit for bit (Sterbenz's lemma)."""
@@ -129,6 +130,14 @@ def test_translating_to_the_local_origin_is_exact(unit, size, x0, y0):
     # near the origin now: within q < 2 size where moved, within 4.5 q where not
     assert np.abs(local[:, c != 0]).max() <= 2 * span
     assert np.abs(local).max() <= 9 * span
+
+
+def test_a_shape_far_smaller_than_its_distance_from_the_origin_gets_no_offset():
+    # size 1.6e-118 at 3.6e190: the offset in units of the size overflows (found by
+    # the property test above); such a ring is below its coordinates' rounding anyway
+    pts = np.array([[0.0, 3.56440673251734e190], [0.0, 3.56440673251734e190],
+                    [1.6056044645359118e-118, 3.56440673251734e190]])
+    assert common_offset(pts, pts[::-1]) is None
 
 
 def test_to_local_leaves_the_inputs_alone():
