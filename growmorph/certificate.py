@@ -83,12 +83,12 @@ import numpy as np
 import shapely
 
 from ._certificate_kernels import (
-    closed_distinct_compiled,
     crossing_candidates_compiled,
     simplify_compiled,
     traces_compiled,
 )
 from ._first_failure import first_failure
+from ._ring_simplicity import frames_simple_compiled
 from .geometry import crossing_frames, without_repeats
 from .tolerance import TINY, scale_of, tol
 
@@ -219,36 +219,23 @@ def invalid_frames(frames) -> np.ndarray:
     zero-width spike, at least three distinct vertices. For one ring that
     is GEOS's simplicity test of the ring (``is_simple``: no two edges meet
     but neighbours at their shared vertex) once it has three distinct
-    vertices; it skips the topology graph that ``is_valid`` builds (three
-    quarters of the time), with the same verdict on every frame of every
-    method on the dev corpus (95 520 frames, 45 068 of them invalid) and on
-    random small-grid rings (tests pin both). The repeats are dropped and the
-    rings closed by one compiled pass and given to GEOS as ragged arrays
-    (single-ring polygons: the same verdicts as rings, on 95 520 frames of
-    the dev corpora's morphs): no Python per frame, and fewer vertices to
-    node, where stacked growth vertices are many.
+    vertices, the same verdict as ``is_valid`` on every frame of every method
+    on the dev corpus (95 520 frames, 45 068 of them invalid) and on random
+    small-grid rings (tests pin both).
+
+    The test itself is GEOS's, compiled (:mod:`growmorph._ring_simplicity`):
+    its classification of segment pairs with its own orientation arithmetic,
+    so the verdicts are GEOS's bit for bit (tests compare them with
+    ``shapely.is_simple`` on every frame of the dev morphs and on random and
+    degenerate rings), without building a geometry per frame, and without
+    the GIL.
     """
     f = np.ascontiguousarray(frames, dtype=np.float64)
     if f.shape[1] < 3:
         return np.ones(f.shape[0], bool)
     finite = np.isfinite(f).all(axis=(1, 2))
     out = ~finite
-    g = f if finite.all() else f[finite]
-    # the repeats dropped and the rings closed in one compiled pass, handed to
-    # GEOS as ragged arrays (no Python per frame): fewer vertices for it to node
-    coords, offsets = closed_distinct_compiled(g)
-    # fewer than three distinct vertices: a point or a segment, invalid (and no ring for GEOS)
-    ok = np.diff(offsets) - 1 >= 3
-    verdict = np.ones(len(g), bool)
-    if not ok.all():
-        keep = np.repeat(ok, np.diff(offsets))
-        coords = coords[keep]
-        offsets = np.concatenate([[0], np.cumsum(np.diff(offsets)[ok])])
-    if len(offsets) > 1:
-        polygons = shapely.from_ragged_array(shapely.GeometryType.POLYGON, coords,
-                                             (offsets, np.arange(len(offsets))))
-        verdict[ok] = ~shapely.is_simple(polygons)
-    out[finite] = verdict
+    out[finite] = frames_simple_compiled(f if finite.all() else f[finite]) != 0
     return out
 
 
