@@ -44,8 +44,11 @@ import numpy as np
 
 from ._jit import kernel
 
-__all__ = ["frames_simple_compiled", "geos_orientation_compiled", "segments_meet_badly_compiled"]
+__all__ = ["COLLAPSED", "NOT_FINITE", "NOT_SIMPLE", "SIMPLE", "frames_simple_compiled",
+           "geos_orientation_compiled", "segments_meet_badly_compiled"]
 
+#: :func:`frames_simple`'s verdicts.
+SIMPLE, NOT_SIMPLE, COLLAPSED, NOT_FINITE = 0, 1, 2, 3
 #: GEOS's bound on the relative error of its floating-point orientation filter.
 DP_SAFE_EPSILON = 1e-15
 #: Dekker's splitter for doubles: 2^27 + 1, as GEOS's double-double type uses it.
@@ -359,9 +362,10 @@ _ring_simple_compiled = kernel(_ring_simple)
 
 
 def frames_simple(frames):
-    """GEOS's verdict on every frame of ``(T, M, 2)`` finite ``frames``, each one ring
-    after dropping repeated consecutive vertices (cyclically): ``(T,)`` int, 0 for
-    simple, 1 for not simple, 2 for fewer than three distinct vertices left."""
+    """GEOS's verdict on every frame of ``(T, M, 2)`` ``frames``, each one ring after
+    dropping repeated consecutive vertices (cyclically): ``(T,)`` int, :data:`SIMPLE`,
+    :data:`NOT_SIMPLE`, :data:`COLLAPSED` (fewer than three distinct vertices
+    left) or :data:`NOT_FINITE` (a coordinate that is no finite number)."""
     nt, m = frames.shape[0], frames.shape[1]
     out = np.zeros(nt, np.int64)
     ring = np.empty((m + 1, 2))
@@ -369,16 +373,20 @@ def frames_simple(frames):
     boxes = np.empty((m, 4))
     for f in range(nt):
         n = 0
+        finite = True
         for j in range(m):
             x, y = frames[f, j, 0], frames[f, j, 1]
+            finite = finite and np.isfinite(x) and np.isfinite(y)
             if x != frames[f, j - 1, 0] or y != frames[f, j - 1, 1]:  # j - 1 = -1: the last
                 ring[n, 0], ring[n, 1] = x, y
                 n += 1
-        if n < 3:
-            out[f] = 2
-            continue
-        ring[n, 0], ring[n, 1] = ring[0, 0], ring[0, 1]
-        out[f] = 0 if _ring_simple_compiled(ring, n, starts, boxes) else 1
+        if not finite:
+            out[f] = NOT_FINITE
+        elif n < 3:
+            out[f] = COLLAPSED
+        else:
+            ring[n, 0], ring[n, 1] = ring[0, 0], ring[0, 1]
+            out[f] = SIMPLE if _ring_simple_compiled(ring, n, starts, boxes) else NOT_SIMPLE
     return out
 
 

@@ -38,22 +38,26 @@ simple and clear of the others; a crossing it already has when it opens is
 seen by the sampled frames, not by the exact search.
 
 Where the time goes (default morphs of glyph pairs, 470-530 vertices,
-about 4 ms of work in all, see below): the exact search 1.4-3 ms
-(100 000-200 000 box pairs in x, 40 000-60 000 of them meeting in y too,
-about 25 000 quadratics and 2 000-12 000 contact roots per morph, most of
-them vertices that meet an edge's end at a knot: stacked vertices parting,
-or born at one point, which are contacts but no crossings), GEOS's
-simplicity test of the 199 sampled frames about 2 ms (building the rings a
-sixth of it), evaluating the frames and the endpoint test a few tenths. The
-search, the knot simplification, the endpoint trace and the frames'
-repeats are compiled loops (:mod:`growmorph._certificate_kernels`): as
-numpy calls over the box pairs, the gathers and temporaries cost several
-times the arithmetic (the array version took 4-19 ms for the search alone
-on the same morphs). The knot search is one binary search per query, and a
-contact seen by two pieces is tested once.
+about 4 ms of work in all before the frames' test was compiled): the exact
+search 1.4-3 ms (100 000-200 000 box pairs in x, 40 000-60 000 of them
+meeting in y too, about 25 000 quadratics and 2 000-12 000 contact roots per
+morph, most of them vertices that meet an edge's end at a knot: stacked
+vertices parting, or born at one point, which are contacts but no
+crossings), the sampled frames' test about 2 ms with GEOS (building the
+rings a sixth of it), evaluating the frames and the endpoint test a few
+tenths. The search, the knot simplification, the endpoint trace and the
+frames' test are compiled loops (:mod:`growmorph._certificate_kernels`,
+:mod:`growmorph._ring_simplicity`): as numpy calls over the box pairs, the
+gathers and temporaries cost several times the arithmetic (the array
+version took 4-19 ms for the search alone on the same morphs). The knot
+search is one binary search per query, and a contact seen by two pieces is
+tested once. The frames' test is GEOS's own, compiled with its arithmetic
+(the same verdicts, see :func:`invalid_frames`): at the dev corpus's
+median (258 vertices) the search takes about 1.1 ms and the 199 frames
+0.6 ms (they took 1.3 ms with GEOS).
 
 The two halves are independent, and both release the GIL (the kernels are
-compiled ``nogil``, shapely's vectorised calls drop it around GEOS): on two
+compiled ``nogil``): on two
 cores a helper thread runs the exact search while the calling thread tests
 the sampled frames, in chunks taken in time order, and the helper joins in
 when its search is done (:mod:`growmorph._first_failure`). Frames at or
@@ -88,7 +92,8 @@ from ._certificate_kernels import (
     traces_compiled,
 )
 from ._first_failure import first_failure
-from ._ring_simplicity import frames_simple_compiled
+from ._paths_kernel import planar_frames
+from ._ring_simplicity import NOT_FINITE, SIMPLE, frames_simple_compiled
 from .geometry import crossing_frames, without_repeats
 from .tolerance import TINY, scale_of, tol
 
@@ -233,10 +238,7 @@ def invalid_frames(frames) -> np.ndarray:
     f = np.ascontiguousarray(frames, dtype=np.float64)
     if f.shape[1] < 3:
         return np.ones(f.shape[0], bool)
-    finite = np.isfinite(f).all(axis=(1, 2))
-    out = ~finite
-    out[finite] = frames_simple_compiled(f if finite.all() else f[finite]) != 0
-    return out
+    return frames_simple_compiled(f) != SIMPLE
 
 
 def validity(morph, frames: int = 201, threads: int | None = None) -> Validity:
@@ -344,19 +346,34 @@ def _crossing_search(morph, frames):
 
 
 def _ring_test(morph):
-    """The sampled test of a one-ring morph for :func:`first_failure`: GEOS on the frames."""
+    """The sampled test of a one-ring morph for :func:`first_failure`: GEOS's simplicity
+    test, compiled, of the frames (evaluated by the compiled pass over the paths where
+    they are linear and planar, without the morph's checks, once per chunk)."""
+    vp = morph.paths
+    if getattr(morph, "interpolation", "linear") == "linear" and vp.dim == 2:
+        times, points = np.ascontiguousarray(vp.times), np.ascontiguousarray(vp.points)
+        counts = np.ascontiguousarray(vp.counts)
+
+        def frames_at(ts):
+            out = np.empty((len(ts), len(times), 2))
+            return planar_frames(np.ascontiguousarray(ts, dtype=np.float64), times, points,
+                                 counts, out)
+    else:
+        frames_at = morph.frames
+
     def test(ts):
-        bad = np.flatnonzero(invalid_frames(morph.frames(ts)))
+        verdicts = frames_simple_compiled(frames_at(ts))
+        bad = np.flatnonzero(verdicts != SIMPLE)
         if not len(bad):
             return None, None
+        k = int(bad[0])
+        if verdicts[k] == NOT_FINITE:
+            return k, "coordinates that are not finite numbers"
         from shapely.geometry import Polygon
         from shapely.validation import explain_validity
 
-        ring = morph.at(float(ts[bad[0]]))
-        if why := _not_finite(ring):
-            return int(bad[0]), why
-        ring = without_repeats(ring)
-        return int(bad[0]), explain_validity(Polygon(ring)) if len(ring) >= 3 else "collapsed"
+        ring = without_repeats(morph.at(float(ts[k])))
+        return k, explain_validity(Polygon(ring)) if len(ring) >= 3 else "collapsed"
 
     return test
 
