@@ -31,7 +31,7 @@ from ._growable import grown_compiled
 from ._jit import kernel
 from .tolerance import TINY
 
-__all__ = ["closed_distinct_compiled", "crossing_candidates_compiled", "simplify_compiled",
+__all__ = ["crossing_candidates_compiled", "simplify_compiled",
            "traces_compiled"]
 
 
@@ -565,35 +565,3 @@ def traces(ring, shape, off_tol):
 
 
 traces_compiled = kernel(traces)
-
-
-def closed_distinct(frames):
-    """The frames' rings without repeated consecutive vertices, closed, end to end:
-    ``(coords (C, 2), offsets (T + 1,))``, ring ``i`` being ``coords[offsets[i]:offsets[i + 1]]``.
-
-    A vertex equal to the one before it (cyclically: the last counts as
-    before the first) is dropped; a ring whose vertices are all one point
-    keeps that point. Each ring ends with its first vertex again.
-    """
-    nt, m = frames.shape[0], frames.shape[1]
-    coords = np.empty((nt * (m + 1), 2))
-    offsets = np.zeros(nt + 1, np.int64)
-    c = 0
-    for i in range(nt):
-        start = c
-        for j in range(m):
-            px, py = frames[i, j - 1, 0], frames[i, j - 1, 1]  # j - 1 = -1: the last vertex
-            x, y = frames[i, j, 0], frames[i, j, 1]
-            if x != px or y != py:
-                coords[c, 0], coords[c, 1] = x, y
-                c += 1
-        if c == start:  # collapsed to one point
-            coords[c, 0], coords[c, 1] = frames[i, 0, 0], frames[i, 0, 1]
-            c += 1
-        coords[c, 0], coords[c, 1] = coords[start, 0], coords[start, 1]
-        c += 1
-        offsets[i + 1] = c
-    return coords[:c], offsets
-
-
-closed_distinct_compiled = kernel(closed_distinct)

@@ -15,7 +15,6 @@ from hypothesis import strategies as st
 import growmorph
 from growmorph import PathMorph, VertexPaths
 from growmorph._certificate_kernels import EDGE_ROW, VERTEX_ROW
-from growmorph._certificate_kernels import closed_distinct_compiled as closed_distinct
 from growmorph._certificate_kernels import contacts_compiled as contacts
 from growmorph._certificate_kernels import crossing_candidates_compiled as crossing_candidates
 from growmorph._certificate_kernels import crossings_after_compiled as crossings_after
@@ -210,19 +209,6 @@ def test_traces_measures_the_distance_off_an_edge_against_the_tolerance():
     for off, ok in ((0.5e-3, True), (2e-3, False)):
         ring = np.array([[0, 0], [1, off], [2, 0], [2, 2], [0, 2]], float)
         assert bool(traces(ring, sq, 1e-3)) is ok
-
-
-def test_closed_distinct_drops_repeats_cyclically_and_closes_each_ring():
-    f = np.array([
-        [[0, 0], [1, 0], [1, 0], [1, 1], [0, 0]],    # the last repeats the first: dropped
-        [[2, 2], [2, 2], [2, 2], [2, 2], [2, 2]],    # one point: kept once, then closed
-        [[0, 0], [0, 1e-300], [0, 0], [0, 0], [5, 5]],  # a difference in the last bit counts
-    ], float)
-    coords, offsets = closed_distinct(f)
-    rings = [coords[a:b].tolist() for a, b in zip(offsets[:-1], offsets[1:])]
-    assert rings[0] == [[1, 0], [1, 1], [0, 0], [1, 0]]
-    assert rings[1] == [[2, 2], [2, 2]]
-    assert rings[2] == [[0, 0], [0, 1e-300], [0, 0], [5, 5], [0, 0]]
 
 
 # -- the same answers as plain Python ----------------------------------------------------

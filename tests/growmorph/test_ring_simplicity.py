@@ -9,14 +9,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import growmorph
+from growmorph._ring_simplicity import COLLAPSED, NOT_FINITE, NOT_SIMPLE, SIMPLE
 from growmorph._ring_simplicity import (
     frames_simple_compiled as frames_simple,
 )
 from growmorph._ring_simplicity import (
     geos_orientation_compiled as geos_orientation,
 )
-
-SIMPLE, NOT_SIMPLE, COLLAPSED = 0, 1, 2
 
 
 def geos_verdicts(frames):
@@ -169,6 +168,18 @@ def test_the_orientation_of_exactly_collinear_points_is_zero():
         (0.1, 0.2), (0.3, 0.6), (0.5, 1.0))
     assert geos_orientation(0.0, 0.0, 1.0, 0.0, 0.5, 1e-300) == 1
     assert geos_orientation(0.0, 0.0, 1.0, 0.0, 0.5, -1e-300) == -1
+
+
+def test_repeats_are_dropped_cyclically_and_exactly():
+    frames = np.array([
+        [[0, 0], [1, 0], [1, 0], [1, 1], [0, 0]],  # the last repeats the first: a triangle
+        [[2, 2], [2, 2], [2, 2], [2, 2], [2, 2]],  # one point
+        [[0, 0], [0, 1e-300], [0, 0], [0, 0], [5, 5]],  # a difference in the last bit counts
+        [[0, 0], [4, 0], [4, 0], [np.inf, 1], [0, 4]],
+        [[0, 0], [4, 0], [4, 0], [4, np.nan], [0, 4]],
+    ], float)
+    assert verdicts(frames) == [SIMPLE, COLLAPSED, NOT_SIMPLE, NOT_FINITE, NOT_FINITE]
+    assert verdicts(frames[:3]) == geos_verdicts(frames[:3])
 
 
 def test_fewer_than_three_vertices_per_frame_are_collapsed():
