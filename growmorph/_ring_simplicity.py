@@ -15,8 +15,9 @@ for bit, not only up to rounding:
 
 - two segments are tested when their bounding boxes meet (closed
   intervals); the noder tests exactly those pairs but for pairs inside one
-  monotone chain, which can only meet as neighbours at their shared
-  vertex, so testing them too changes nothing;
+  monotone chain (a run of segments whose directions lie in one quadrant),
+  which never meet but as neighbours at their shared vertex, so leaving
+  them out changes nothing, and testing them would change nothing either;
 - the orientation of a point against a segment's line is GEOS's: its
   floating-point filter (an error bound of ``1e-15`` of the products' sum)
   and, where the filter cannot tell, its double-double determinant with
@@ -34,9 +35,17 @@ for bit, not only up to rounding:
   crossing can never be an end of both segments, so the verdict does not
   depend on it.
 
-The pairs come from a sweep over the segments sorted by the left side of
-their boxes (:func:`growmorph._counting_sort.float_order_compiled`): each
-segment meets the ones that start within its span in x.
+The pairs are found as the noder finds them, over monotone chains, which is
+what makes the test cheap: a frame of 180 distinct vertices has about a
+dozen chains. Neighbours are tested only where a chain ends and the next
+begins; two chains whose boxes meet are searched only along the runs of
+their segments inside the overlap of the boxes (a binary search each way,
+since a chain is monotone in x and in y), and in x order within those. The
+first version swept all segments sorted by the left sides of their boxes:
+2.5 times slower than this, and slower than GEOS, for the sort and the
+unpredictable branches of about 900 box pairs in x per frame, of which only
+the neighbours met in y.
+
 Written plain and compiled at import by :func:`growmorph._jit.kernel`.
 """
 

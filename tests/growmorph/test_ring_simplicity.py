@@ -157,8 +157,9 @@ def test_the_orientation_is_exact_away_from_double_double_limits(coords, s, ulps
     # that sign is the one the verdicts must follow)
     p1, p2 = np.array(coords[:2]) / 64.0, np.array(coords[2:]) / 64.0
     q = p1 + s * (p2 - p1)
-    if ulps:
-        q[1] = q[1] + ulps * np.spacing(q[1])
+    if ulps:  # off the line by a few ulps of the coordinates' size (not of a subnormal:
+        # products of those underflow, and GEOS's filter then calls the point on the line)
+        q[1] = q[1] + ulps * np.spacing(max(abs(q[1]), 1 / 64))
     assert geos_orientation(*p1, *p2, *q) == exact_orientation(p1, p2, q)
 
 
@@ -168,6 +169,9 @@ def test_the_orientation_of_exactly_collinear_points_is_zero():
         (0.1, 0.2), (0.3, 0.6), (0.5, 1.0))
     assert geos_orientation(0.0, 0.0, 1.0, 0.0, 0.5, 1e-300) == 1
     assert geos_orientation(0.0, 0.0, 1.0, 0.0, 0.5, -1e-300) == -1
+    # GEOS's, not exact: the filter's products underflow, and the point counts as on the line
+    assert geos_orientation(0.0, 0.0, 1 / 64, 0.0, 0.0, 5e-324) == 0
+    assert exact_orientation((0.0, 0.0), (1 / 64, 0.0), (0.0, 5e-324)) == 1
 
 
 def test_repeats_are_dropped_cyclically_and_exactly():
