@@ -1,11 +1,12 @@
 """The first sampled time at which a test fails, found by two threads at once.
 
 The certificate (:func:`growmorph.validity`) has two independent halves: the
-exact crossing search, one compiled call, and GEOS's test of the sampled
-frames, a few vectorised calls. Both release the GIL (numba kernels are
-compiled ``nogil``, shapely's vectorised functions drop it around GEOS), so
-on a machine with two cores they run side by side: a helper thread runs the
-exact search and then joins the calling thread in testing the frames.
+exact crossing search, one compiled call, and the test of the sampled
+frames, two compiled calls per chunk of frames (evaluating them, and GEOS's
+simplicity test compiled). Both release the GIL (numba kernels are compiled
+``nogil``), so on a machine with two cores they run side by side: a helper
+thread runs the exact search and then joins the calling thread in testing
+the frames.
 
 The frames are tested in chunks taken in time order from a shared counter.
 Only the first failing frame before the first crossing matters, so a known
@@ -24,8 +25,8 @@ from concurrent.futures import ThreadPoolExecutor, wait
 
 import numpy as np
 
-#: Frames per test call: large enough to amortise a vectorised call, small
-#: enough that two threads share the work and an early failure stops the rest.
+#: Frames per test call: large enough to amortise the call, small enough that
+#: two threads share the work and an early failure stops the rest.
 CHUNK = 25
 
 __all__ = ["CHUNK", "first_failure", "usable_cores"]
