@@ -29,6 +29,9 @@ import numpy as np
 #: two threads share the work and an early failure stops the rest.
 CHUNK = 25
 
+#: Seconds the calling thread waits at most for the helper to start.
+_START_WAIT = 0.005
+
 __all__ = ["CHUNK", "first_failure", "usable_cores"]
 
 _pool = None
@@ -137,12 +140,21 @@ def first_failure(test, ts, side_job=None, chunk: int = CHUNK, threads: int | No
     if threads is None:
         threads = 2 if usable_cores() > 1 else 1
     if threads > 1 and (side_job is not None or len(ts) > scan.chunk):
+        started = threading.Event()
+
         def helper():
+            started.set()
             bound = side()
             scan.run()
             return bound
 
         job = _helper().submit(helper)
+        # Let the helper in first: it needs the GIL to start, and the calling
+        # thread's chunks hold it between their compiled calls, which are too
+        # short for a waking thread to take it (it started only once the
+        # calling thread waited for it, after all its frames). The wait drops
+        # the GIL; the timeout only guards against a helper that never comes.
+        started.wait(_START_WAIT)
         try:
             scan.run()
             stop = check is not None and check()

@@ -75,6 +75,21 @@ def test_two_threads_test_every_chunk_once_and_the_side_job_runs_on_the_helper()
     assert sides and sides[0] is not threading.main_thread()
 
 
+def test_the_helper_starts_before_the_calling_thread_tests_a_frame(monkeypatch):
+    # the calling thread's chunks hold the GIL between short compiled calls: a helper
+    # left to find its own way in started only once they were all done
+    monkeypatch.setattr(_first_failure, "_START_WAIT", 60.0)  # a busy machine may be slow
+    for _ in range(20):
+        calls, seen = [], []
+
+        def side(calls=calls, seen=seen):
+            seen.append(len(calls))
+            return None
+
+        first_failure(failing_at([], calls), TS, side, chunk=10, threads=2)
+        assert seen == [0]
+
+
 @pytest.mark.parametrize("threads", [1, 2])
 def test_a_check_that_says_stop_stops_everything_and_one_that_does_not_changes_nothing(threads):
     calls, order = [], []
