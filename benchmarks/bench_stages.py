@@ -9,8 +9,8 @@ them, so a stage is everything below its function:
 - ``arrangement``: the noding and faces (:func:`growmorph.arrangement.arrange`,
   GEOS ``node`` + ``polygonize``);
 - ``decomposition``: the rest of ``decompose_rings`` (core, parts, chains);
-- ``growth``: the growing method of every part (``grow`` and the geodesic
-  tries of ``auto``);
+- ``growth``: the growing method of every part (``grow``, the batch of a
+  morph's geodesic parts and the geodesic tries of ``auto``);
 - ``certificate``: :func:`growmorph.validity` (``auto`` only);
 - ``merge``: the parts' paths laid into one set of vertex paths;
 - ``frames(21)``: evaluating 21 frames;
@@ -62,6 +62,7 @@ WRAPPED = [
     (core_increment, "grow", "growth"),
     (auto, "grow", "growth"),
     (geodesic, "geodesic", "growth"),  # auto's tries import it when they run
+    (geodesic, "geodesic_parts", "growth"),  # a morph's geodesic parts, in one batch
     (certificate, "validity", "certificate"),
     (core_increment, "merge", "merge"),
     (auto, "merge", "merge"),

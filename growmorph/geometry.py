@@ -10,8 +10,9 @@ import numpy as np
 import shapely
 from shapely.geometry import MultiPolygon, Polygon
 
+from ._jit import kernel
 from .errors import InvalidOptionError, InvalidShapeError, UnsupportedShapeError
-from .tolerance import bounding_box, scale_of, tol
+from .tolerance import scale_of, tol
 
 __all__ = [
     "as_ring",
@@ -69,6 +70,46 @@ def pole(polygon, scale: float) -> np.ndarray:
 def ring_polygon(ring) -> Polygon:
     """The shapely polygon of a ring (no copy of the ring is kept)."""
     return Polygon(np.asarray(ring, dtype=np.float64))
+
+
+def distinct_vertices(pts):
+    """:func:`as_ring`'s first pass over an ``(N, 2)`` float64 array, compiled:
+    ``(bad, kept, lo, hi)``.
+
+    ``bad``: the first vertex with a coordinate that is not finite (-1: none;
+    then nothing else is computed); ``kept``: a new array of the vertices not
+    equal to the one before them, the first compared with the last (all of
+    them equal: the first); ``lo, hi``: the corners of their bounding box.
+    One loop where numpy took a dozen calls (a third of ``as_ring``'s time);
+    comparisons and minima only, so the numbers are numpy's.
+    """
+    n = len(pts)
+    lo, hi = np.full(2, np.inf), np.full(2, -np.inf)
+    for t in range(n):
+        if not (np.isfinite(pts[t, 0]) and np.isfinite(pts[t, 1])):
+            return t, pts[:0].copy(), lo, hi
+    keep = np.empty(n, np.bool_)
+    m = 0
+    for t in range(n):
+        u = t - 1 if t > 0 else n - 1
+        keep[t] = n == 1 or pts[t, 0] != pts[u, 0] or pts[t, 1] != pts[u, 1]
+        m += keep[t]
+    if n and m == 0:
+        keep[0] = True
+        m = 1
+    kept = np.empty((m, 2))
+    k = 0
+    for t in range(n):
+        if keep[t]:
+            for c in range(2):
+                kept[k, c] = pts[t, c]
+                lo[c] = min(lo[c], pts[t, c])
+                hi[c] = max(hi[c], pts[t, c])
+            k += 1
+    return -1, kept, lo, hi
+
+
+distinct_vertices_compiled = kernel(distinct_vertices)
 
 
 def as_ring(shape, name: str = "shape") -> np.ndarray:
@@ -132,22 +173,16 @@ def as_ring(shape, name: str = "shape") -> np.ndarray:
         raise InvalidShapeError(f"{name}: expected a 2-d (N, 2) array, got ndim={pts.ndim}")
     if pts.shape[1] != 2:
         raise InvalidShapeError(f"{name}: expected shape (N, 2), got {pts.shape}")
-    if not np.isfinite(pts).all():
-        bad = int(np.flatnonzero(~np.isfinite(pts).all(axis=1))[0])
+    # finite values, closing and repeated vertices dropped, the box: one compiled pass
+    bad, kept, lo, hi = distinct_vertices_compiled(np.ascontiguousarray(pts))
+    if bad >= 0:
         raise InvalidShapeError(f"{name}: vertex {bad} is not finite ({pts[bad].tolist()})")
-    keep = np.ones(len(pts), bool)  # drops closing and repeated vertices
-    keep[1:] = np.any(pts[1:] != pts[:-1], axis=1)
-    if len(pts) > 1:
-        keep[0] = bool(np.any(pts[0] != pts[-1]))
-    if len(pts) and not keep.any():
-        keep[0] = True
-    pts = pts[keep]
+    pts = kept
     if len(pts) < 3:
         raise InvalidShapeError(
             f"{name}: a polygon needs at least 3 distinct vertices, {len(pts)} provided"
         )
     area = signed_area(pts)
-    lo, hi = bounding_box(pts)
     span = hi - lo
     size2 = float(span @ span)
     # all vertices within tol.length of one line (a bow tie is not: it crosses).

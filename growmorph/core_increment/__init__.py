@@ -146,14 +146,22 @@ def core_increment(source, target, method: str = "perimeter", *, core=None,
             f"part_methods: no part with id {sorted(unknown)}; "
             f"the parts are {[p.id for p in dec.parts]}"
         )
-    growth, chosen, auto_ids = {}, {}, []
+    growth, chosen, auto_ids, geodesic = {}, {}, [], []
     for part in dec.parts:
         name = _method_name(overrides.get(part.id, method), projection_steps)
         if name == "auto":
             auto_ids.append(part.id)
+        elif name == "geodesic":
+            geodesic.append(part)
+            chosen[part.id] = name
         else:
             growth[part.id] = grow(name, part.c1, part.c0, part.contact == "cut")
             chosen[part.id] = name
+    if geodesic:  # in one batch: grow's geodesic growth, part by part, to the bit
+        from .geodesic import geodesic_parts  # on first use, as grow imports it
+
+        batch = geodesic_parts([(p.c1, p.c0, p.contact == "cut") for p in geodesic])
+        growth.update((p.id, g) for p, g in zip(geodesic, batch))
     certificate = None
     if auto_ids:
         paths, chosen, schedule_used, certificate = choose(

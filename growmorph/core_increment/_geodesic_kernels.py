@@ -42,11 +42,11 @@ from .._jit import kernel
 from ..tolerance import TINY
 
 __all__ = ["EDGE_A", "EDGE_B", "EDGE_HI", "EDGE_IN", "EDGE_LO", "EDGE_OUT",
-           "bent_feet_compiled", "chain_roots_compiled", "corner_search_compiled",
-           "in_wedge_compiled", "lex_order_compiled", "node_graph_compiled",
-           "padded_paths_compiled", "relax_dense_compiled", "shared_knots_compiled",
-           "stable_order_compiled", "straight_feet_compiled", "visible_segments_compiled",
-           "wedge_by_angles_compiled"]
+           "bent_feet_compiled", "bent_feet_into_compiled", "chain_roots_compiled",
+           "corner_search_compiled", "in_wedge_compiled", "lex_order_compiled",
+           "node_graph_compiled", "padded_paths_compiled", "relax_dense_compiled",
+           "shared_knots_compiled", "stable_order_compiled", "straight_feet_compiled",
+           "straight_feet_into_compiled", "visible_segments_compiled", "wedge_by_angles_compiled"]
 
 _TWO_PI = 2.0 * np.pi
 #: Columns of the ``edges`` table (x; y is the next one).
@@ -259,14 +259,28 @@ def straight_feet(x, has_wx, wx_out, wx_in, a, b, agrees, vertex_out, vertex_in,
     Returns ``(dist, foot, sig)``: ``+inf``, ``(0, 0)`` and 0 where no foot is
     visible.
     """
+    n = len(x)
+    dist, foot, sig = np.empty(n), np.empty((n, 2)), np.empty(n)
+    straight_feet_into_compiled(x, has_wx, wx_out, wx_in, a, b, agrees, vertex_out, vertex_in,
+                                sigma, edges, eps_len, eps_area, dist, foot, sig,
+                                np.empty((5, len(a))))
+    return dist, foot, sig
+
+
+straight_feet_compiled = kernel(straight_feet)
+
+
+def straight_feet_into(x, has_wx, wx_out, wx_in, a, b, agrees, vertex_out, vertex_in, sigma,
+                       edges, eps_len, eps_area, dist, foot, sig, scratch):
+    """:func:`straight_feet` into ``dist, foot, sig`` (``(n,)``, ``(n, 2)``, ``(n,)``),
+    with ``scratch`` ``(5, len(a))`` for the feet: the C0-corner search calls it
+    some thirty times a corner, and each array a call allocates costs as
+    much as a point's feet on a short C0."""
     n, k = len(x), len(a)
-    dist = np.full(n, np.inf)
-    foot = np.zeros((n, 2))
-    sig = np.zeros(n)
-    fx, fy = np.empty(k), np.empty(k)
-    ss, dj, d2 = np.empty(k), np.empty(k), np.empty(k)
+    fx, fy, ss, dj, d2 = scratch[0], scratch[1], scratch[2], scratch[3], scratch[4]
     flip = 1.0 if agrees else -1.0
     for i in range(n):
+        dist[i], foot[i, 0], foot[i, 1], sig[i] = np.inf, 0.0, 0.0, 0.0  # none seen yet
         x0, x1 = x[i, 0], x[i, 1]
         for j in range(k):
             ax, ay, bx, by = a[j, 0], a[j, 1], b[j, 0], b[j, 1]
@@ -337,10 +351,9 @@ def straight_feet(x, has_wx, wx_out, wx_in, a, b, agrees, vertex_out, vertex_in,
                 else:
                     sig[i] = sigma[j] + s * (sigma[j + 1] - sigma[j])
                 break
-    return dist, foot, sig
 
 
-straight_feet_compiled = kernel(straight_feet)
+straight_feet_into_compiled = kernel(straight_feet_into)
 
 
 def bent_feet(x, has_wx, wx_out, wx_in, dist, foot, sig, node_pts, node_dist, node_out, node_in,
@@ -358,10 +371,25 @@ def bent_feet(x, has_wx, wx_out, wx_in, dist, foot, sig, node_pts, node_dist, no
     """
     n, r = len(x), len(node_pts)
     dist, foot, sig = dist.copy(), foot.copy(), sig.copy()
-    via = np.full(n, -1, np.int64)
-    lb = np.empty(r)
-    tried = np.full(r, -1, np.int64)  # the point that tried node j last
+    via = np.empty(n, np.int64)
+    bent_feet_into_compiled(x, has_wx, wx_out, wx_in, dist, foot, sig, node_pts, node_dist,
+                            node_out, node_in, node_foot, node_sigma, root, cut, edges, eps_len,
+                            eps_area, via, np.empty(r), np.empty(r, np.int64))
+    return dist, via, foot, sig
+
+
+bent_feet_compiled = kernel(bent_feet)
+
+
+def bent_feet_into(x, has_wx, wx_out, wx_in, dist, foot, sig, node_pts, node_dist, node_out,
+                   node_in, node_foot, node_sigma, root, cut, edges, eps_len, eps_area, via, lb,
+                   tried):
+    """:func:`bent_feet` in place: ``dist, foot, sig`` updated, ``via`` written;
+    ``lb`` and ``tried`` ``(len(node_pts),)`` scratch (see :func:`straight_feet_into`)."""
+    n, r = len(x), len(node_pts)
+    tried[:] = -1  # the point that tried node j last
     for i in range(n):
+        via[i] = -1
         x0, x1 = x[i, 0], x[i, 1]
         limit = dist[i] - cut
         m = 0
@@ -398,10 +426,9 @@ def bent_feet(x, has_wx, wx_out, wx_in, dist, foot, sig, node_pts, node_dist, no
                 foot[i, 0], foot[i, 1] = node_foot[f, 0], node_foot[f, 1]
                 sig[i] = node_sigma[f]
                 break
-    return dist, via, foot, sig
 
 
-bent_feet_compiled = kernel(bent_feet)
+bent_feet_into_compiled = kernel(bent_feet_into)
 
 
 def relax_dense(d0, w):
@@ -481,7 +508,9 @@ def lex_order(k0, k1, k2):
     here: numba's own mergesort (``np.argsort(kind="mergesort")``) took
     five microseconds for 200 values, and the knot sharing sorts five times
     per part. Entries move only past ones strictly after them, so equal
-    entries keep their order.
+    entries keep their order. Two runs already in order (the right one's
+    first not before the left one's last) are copied, not merged: the
+    front's keys and the knots' radii come mostly in order.
     """
     n = len(k0)
     idx = np.arange(n)
@@ -512,6 +541,24 @@ def lex_order(k0, k1, k2):
         for lo in range(0, n, 2 * width):
             mid, hi = min(lo + width, n), min(lo + 2 * width, n)
             i, j, t = lo, mid, lo
+            if mid < hi:  # the runs already in order (the right one's first not
+                # before the left one's last): a copy
+                a, b = idx[mid - 1], idx[mid]
+                ordered = False
+                if k0[b] < k0[a] or (k0[a] != k0[a] and k0[b] == k0[b]):
+                    pass
+                elif k0[a] < k0[b] or (k0[b] != k0[b] and k0[a] == k0[a]):
+                    ordered = True
+                elif k1[b] < k1[a] or (k1[a] != k1[a] and k1[b] == k1[b]):
+                    pass
+                elif k1[a] < k1[b] or (k1[b] != k1[b] and k1[a] == k1[a]):
+                    ordered = True
+                else:
+                    ordered = not (k2[b] < k2[a] or (k2[a] != k2[a] and k2[b] == k2[b]))
+                if ordered:
+                    for t in range(lo, hi):
+                        buf[t] = idx[t]
+                    continue
             while i < mid and j < hi:
                 a, b = idx[i], idx[j]
                 # take b first only if it sorts strictly before a
@@ -613,15 +660,21 @@ def shared_knots(pts, rad, owner, length, ang, q):
             n_shared += 1
     if n_shared == 0:
         return pts, rad, owner
-    js = np.empty(n_shared, np.int64)
-    gs = np.empty(n_shared, np.int64)
-    c = 0
+    # the shared segments by motion, in segment order within one: a stable sort
+    # of their motion numbers 0 .. g, by counting
+    at = np.zeros(g + 2, np.int64)
     for s in range(m):
         if size[group[s]] > 1:
-            js[c], gs[c] = seg[s], group[s]
-            c += 1
-    order = stable_order_compiled(gs)
-    js, gs = js[order], gs[order]
+            at[group[s] + 1] += 1
+    for t in range(g + 1):
+        at[t + 1] += at[t]
+    js = np.empty(n_shared, np.int64)
+    gs = np.empty(n_shared, np.int64)
+    for s in range(m):
+        gr = group[s]
+        if size[gr] > 1:
+            js[at[gr]], gs[at[gr]] = seg[s], gr
+            at[gr] += 1
     # the knots of each motion, by key; the first of equal keys kept
     big = 1.0
     for k in range(nk):
@@ -736,6 +789,10 @@ def corner_search(a, d, wo, wi, want, searching, eps, rounds, closed, gap_sigma,
     x = np.empty((3, 2))
     xo, xi = np.empty((3, 2)), np.empty((3, 2))
     mid = np.empty(3)
+    # the probes' feet and the searches' scratch, once for all rounds
+    dist, foot, sig, via = np.empty(3), np.empty((3, 2)), np.empty(3), np.empty(3, np.int64)
+    scratch = np.empty((5, len(c0_a)))
+    lb, tried = np.empty(len(node_pts)), np.empty(len(node_pts), np.int64)
     for c in range(n):
         if not searching[c]:
             continue
@@ -746,13 +803,13 @@ def corner_search(a, d, wo, wi, want, searching, eps, rounds, closed, gap_sigma,
             for p in range(3):
                 mid[p] = lo + (hi - lo) * (0.25 * (p + 1))
                 x[p, 0], x[p, 1] = a[c, 0] + mid[p] * d[c, 0], a[c, 1] + mid[p] * d[c, 1]
-            dist, foot, sig = straight_feet_compiled(
-                x, True, xo, xi, c0_a, c0_b, agrees, c0_out, c0_in, c0_sigma,
-                edges, eps_len, eps_area)
+            straight_feet_into_compiled(x, True, xo, xi, c0_a, c0_b, agrees, c0_out, c0_in,
+                                        c0_sigma, edges, eps_len, eps_area, dist, foot, sig,
+                                        scratch)
             if len(node_pts):
-                dist, via, foot, sig = bent_feet_compiled(
+                bent_feet_into_compiled(
                     x, True, xo, xi, dist, foot, sig, node_pts, node_dist, node_out, node_in,
-                    node_foot, node_sigma, root, cut, edges, eps_len, eps_area)
+                    node_foot, node_sigma, root, cut, edges, eps_len, eps_area, via, lb, tried)
             hit, below = -1, 0
             for p in range(3):
                 s = sig[p]

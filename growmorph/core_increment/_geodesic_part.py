@@ -62,9 +62,10 @@ from ._geodesic_kernels import (
 
 __all__ = ["DEGENERATE", "DONE", "LARGE_GRAPH", "NODES", "NODE_GRAPH", "NODE_SOURCE",
            "UNSURE_ORIENTATION", "arc_lengths_compiled", "chain_wedges_compiled",
-           "densified_compiled", "grow_part_compiled", "locate_compiled", "part_rings_compiled",
-           "part_graph_compiled", "part_paths_compiled", "region_arrays_compiled",
-           "shared_padded_compiled", "unwrap_compiled", "vertex_order_compiled"]
+           "densified_compiled", "grow_part_compiled", "grow_parts_compiled", "locate_compiled",
+           "part_graph_compiled", "part_paths_compiled", "part_rings_compiled",
+           "region_arrays_compiled", "shared_padded_compiled", "shared_padded_parts_compiled",
+           "unwrap_compiled", "vertex_order_compiled"]
 
 #: :func:`grow_part` statuses: the flat paths are there; the node graph is
 #: too large for the dense relaxation (scipy's Dijkstra, by the caller); the
@@ -678,3 +679,138 @@ def shared_padded(pts, rad, owner, length, ang, q, n):
 
 
 shared_padded_compiled = kernel(shared_padded)
+
+
+def grow_parts(c1s, c1_len, c0s, c0_len, closed, spacing_share, density, dense_nodes, rounds):
+    """:func:`grow_part` of many parts (default spacing, rings by :func:`part_rings`)
+    in one call, their flat paths laid end to end.
+
+    Part ``p``'s chains are the ``c1_len[p]`` points of ``c1s`` after the
+    previous parts' and the ``c0_len[p]`` points of ``c0s`` after theirs,
+    ``closed[p]`` as ``geodesic`` takes it.
+    One call for a morph's parts instead of one each: a compiled call costs
+    microseconds of boxing for its dozen arguments and nested results.
+
+    Returns ``(status, pts, rad, owner, knot_at, length, u, step_at, n,
+    scale)``: per part its :func:`grow_part` status, and for a ``DONE`` part
+    its flat paths in ``pts[knot_at[p]:knot_at[p + 1]]`` (and ``rad``,
+    ``owner``), its steps in ``length[step_at[p]:step_at[p + 1]]`` (and
+    ``u``), its ``n`` paths and its scale; a part of any other status has
+    none (the caller grows it alone, by ``geodesic``).
+    """
+    m = len(closed)
+    none = np.zeros((0, 2))
+    status = np.empty(m, np.int64)
+    n = np.zeros(m, np.int64)
+    scale = np.zeros(m)
+    knot_at = np.zeros(m + 1, np.int64)
+    step_at = np.zeros(m + 1, np.int64)
+    flats = []
+    c1_at = c0_at = 0
+    for p in range(m):
+        c1 = c1s[c1_at:c1_at + c1_len[p]]
+        c0 = c0s[c0_at:c0_at + c0_len[p]]
+        c1_at += c1_len[p]
+        c0_at += c0_len[p]
+        s, flat, _, _, _ = grow_part_compiled(c1, c0, closed[p], np.nan, spacing_share, density,
+                                              dense_nodes, rounds, none, 0, none)
+        status[p] = s
+        flats.append(flat)
+        if s == DONE:
+            n[p], scale[p] = flat[3], flat[6]
+            knot_at[p + 1] = knot_at[p] + len(flat[1])
+            step_at[p + 1] = step_at[p] + len(flat[4])
+        else:
+            knot_at[p + 1], step_at[p + 1] = knot_at[p], step_at[p]
+    pts = np.empty((knot_at[m], 2))
+    rad = np.empty(knot_at[m])
+    owner = np.empty(knot_at[m], np.int64)
+    length = np.empty(step_at[m])
+    u = np.empty((step_at[m], 2))
+    for p in range(m):
+        if status[p] != DONE:
+            continue
+        flat = flats[p]
+        lo, hi, slo, shi = knot_at[p], knot_at[p + 1], step_at[p], step_at[p + 1]
+        pts[lo:hi] = flat[0]
+        rad[lo:hi] = flat[1]
+        owner[lo:hi] = flat[2]
+        length[slo:shi] = flat[4]
+        u[slo:shi] = flat[5]
+    return status, pts, rad, owner, knot_at, length, u, step_at, n, scale
+
+
+grow_parts_compiled = kernel(grow_parts)
+
+
+def shared_padded_parts(status, pts, rad, owner, knot_at, length, ang, step_at, n, scale):
+    """:func:`shared_padded` of every ``DONE`` part of :func:`grow_parts` with paths,
+    ``ang`` the steps' direction angles; the padded tables laid end to end.
+
+    Returns ``(points, radii, counts, knots, row_at)``: part ``p``'s ``n[p]``
+    paths of ``knots[p]`` knots are rows ``row_at[p]:row_at[p + 1]`` of
+    ``points`` (``(rows, 2)``, a path's knots one row each) and of ``radii``
+    (``(rows,)``), its counts ``counts[path_at[p]:...]`` with ``path_at``
+    the running sum of ``n``; parts left out have none. The padding is
+    :func:`._geodesic_kernels.padded_paths`' written straight into the
+    tables (no table per part to copy).
+    """
+    m = len(status)
+    row_at = np.zeros(m + 1, np.int64)
+    path_at = np.zeros(m + 1, np.int64)
+    knots = np.zeros(m, np.int64)
+    for p in range(m):
+        path_at[p + 1] = path_at[p] + (n[p] if status[p] == DONE else 0)
+    counts = np.zeros(path_at[m], np.int64)
+    shared = []
+    for p in range(m):  # the knots shared, the kept knots counted per path
+        if status[p] != DONE or n[p] == 0:
+            row_at[p + 1] = row_at[p]
+            shared.append((pts[:0], rad[:0], owner[:0]))
+            continue
+        lo, hi, slo, shi = knot_at[p], knot_at[p + 1], step_at[p], step_at[p + 1]
+        sp, sr, so = shared_knots_compiled(pts[lo:hi], rad[lo:hi], owner[lo:hi],
+                                           length[slo:shi], ang[slo:shi], 1e-9 * scale[p])
+        shared.append((sp, sr, so))
+        at = path_at[p]
+        for t in range(len(sr)):  # a knot whose radius does not exceed its predecessor's goes
+            if t == 0 or so[t] != so[t - 1] or sr[t] - sr[t - 1] > 0:
+                counts[at + so[t]] += 1
+        k = 2
+        for i in range(n[p]):
+            k = max(k, counts[at + i])
+        knots[p] = k
+        row_at[p + 1] = row_at[p] + n[p] * k
+    points = np.empty((row_at[m], 2))
+    radii = np.empty(row_at[m])
+    for p in range(m):
+        sp, sr, so = shared[p]
+        if len(sr) == 0:
+            continue
+        kept = np.empty(len(sr), np.int64)
+        nk = 0
+        for t in range(len(sr)):
+            if t == 0 or so[t] != so[t - 1] or sr[t] - sr[t - 1] > 0:
+                kept[nk] = t
+                nk += 1
+        k, at, r0 = knots[p], path_at[p], row_at[p]
+        end = 0
+        for i in range(n[p]):  # every slot the path's last kept knot first
+            end += counts[at + i]
+            last = kept[end - 1] if end > 0 else kept[nk - 1]  # as numpy indexes
+            for c in range(k):
+                r = r0 + i * k + c
+                points[r, 0], points[r, 1], radii[r] = sp[last, 0], sp[last, 1], sr[last]
+        t = 0
+        for i in range(n[p]):  # block i of the kept knots is path i's
+            for c in range(counts[at + i]):
+                src = kept[t]
+                r = r0 + so[src] * k + c
+                points[r, 0], points[r, 1], radii[r] = sp[src, 0], sp[src, 1], sr[src]
+                t += 1
+        for i in range(n[p]):  # a path that does not move: two equal knots
+            counts[at + i] = max(counts[at + i], 2)
+    return points, radii, counts, knots, row_at
+
+
+shared_padded_parts_compiled = kernel(shared_padded_parts)

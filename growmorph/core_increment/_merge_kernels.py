@@ -1,11 +1,12 @@
 """A part's knot times and the merged paths of a ring as compiled loops (see :mod:`.merger`).
 
 :func:`part_times` is :func:`.merger.block_times`: a part's paths in global
-time, played backwards for a vanishing part. :func:`stack_pieces` lays the
-pieces of the ring (runs of fixed core vertices and the parts' blocks, in
-ring order) into one padded table: a fixed vertex has the knots
-``(0, p), (1, p)`` repeated, a block's paths are padded with their last
-knot.
+time, played backwards for a vanishing part. :func:`ring_pieces` is the
+merge's walk around the core ring, which finds those pieces;
+:func:`stack_pieces` lays the pieces of the ring (runs of fixed core
+vertices and the parts' blocks, in ring order) into one padded table: a
+fixed vertex has the knots ``(0, p), (1, p)`` repeated, a block's paths,
+with :func:`part_times`' numbers, are padded with their last knot.
 
 The numbers are those of the numpy code they replaced, bit for bit: the
 same divisions in the same order, ``knot / steps``, or an arc length
@@ -22,8 +23,9 @@ import numpy as np
 
 from .._jit import kernel
 
-__all__ = ["BLOCK", "KIND", "KNOTS", "NUMBER", "PIECE_COLUMNS", "POINTS_AT", "RADII_AT", "ROWS",
-           "RUN", "VANISHING", "part_times_compiled", "stack_pieces_compiled"]
+__all__ = ["BLOCK", "CHAIN", "CUT", "KIND", "KNOTS", "NUMBER", "PART_COLUMNS", "PIECE_COLUMNS",
+           "POINT", "POINTS_AT", "RADII_AT", "ROWS", "RUN", "VANISHING", "part_times_compiled",
+           "ring_pieces_compiled", "stack_pieces_compiled"]
 
 #: The columns of :func:`stack_pieces`' piece table, one row per piece in ring
 #: order: its kind (:data:`RUN` of fixed core vertices or a part's
@@ -33,6 +35,14 @@ __all__ = ["BLOCK", "KIND", "KNOTS", "NUMBER", "PIECE_COLUMNS", "POINTS_AT", "RA
 KIND, NUMBER, ROWS, KNOTS, POINTS_AT, RADII_AT, VANISHING = range(7)
 PIECE_COLUMNS = 7
 RUN, BLOCK = 0, 1
+#: :func:`ring_pieces`' part table, one row per part in splice order: the
+#: ends of its span on the core ring, its contact, whether its paths replace
+#: the whole ring, its paths, knots per path, whether it has radii and
+#: whether it vanishes.
+SPAN_A, SPAN_B, CONTACT, CLOSED, P_ROWS, P_KNOTS, HAS_RADII, P_VANISH = range(8)
+PART_COLUMNS = 8
+#: Contacts of a part with the core.
+CHAIN, POINT, CUT = 0, 1, 2
 
 
 def part_times(points, counts, radii, has_radii, arc, vanish, lo, hi):
@@ -157,14 +167,49 @@ def stack_pieces(core, fixed_ids, fixed_start, pieces, windows, block_points, bl
         if has_radii:
             at_r = pieces[b, RADII_AT]
             radii = block_radii[at_r:at_r + n * kk].reshape((n, kk))
-        t, p = part_times_compiled(pts, counts[count_at:count_at + n], radii, has_radii, arc,
-                                   pieces[b, VANISHING] > 0, windows[b, 0], windows[b, 1])
+        # part_times' numbers written straight into the rows (no tables to copy):
+        # the longest path and the most steps first, then each slot's knot
+        vanish, lo, hi = pieces[b, VANISHING] > 0, windows[b, 0], windows[b, 1]
+        use_cum = has_radii or arc
+        cum = np.zeros(kk)  # one path's arc length at each knot
+        last_max = 0
+        longest = 0.0
         for i in range(n):
+            last_max = max(last_max, counts[count_at + i] - 1)
+            total = 0.0
+            if has_radii:
+                total = radii[i, kk - 1]
+            elif arc:
+                for q in range(1, kk):
+                    dx = pts[i, q, 0] - pts[i, q - 1, 0]
+                    dy = pts[i, q, 1] - pts[i, q - 1, 1]
+                    total += np.sqrt(dx * dx + dy * dy)  # padding adds zeros
+            if i == 0 or total > longest or total != total:  # numpy's max: NaN if any is
+                if longest == longest:
+                    longest = total
+        for i in range(n):
+            last = counts[count_at + i] - 1
+            if arc and not has_radii:
+                total = 0.0
+                for q in range(1, kk):
+                    dx = pts[i, q, 0] - pts[i, q - 1, 0]
+                    dy = pts[i, q, 1] - pts[i, q - 1, 1]
+                    total += np.sqrt(dx * dx + dy * dy)
+                    cum[q] = total
             for q in range(k_max):
                 s = min(q, kk - 1)  # padding repeats the last slot
-                times[row, q] = t[i, s]
-                points[row, q, 0] = p[i, s, 0]
-                points[row, q, 1] = p[i, s, 1]
+                j = max(last - s, 0) if vanish else min(s, last)  # the growing knot
+                if use_cum and longest > 0:
+                    t = (radii[i, j] if has_radii else cum[j]) / longest
+                else:  # steps, or arc timing of paths that do not move
+                    t = j / last_max if last_max > 0 else float(j)
+                if vanish:
+                    t = 1.0 - t
+                if not (lo == 0.0 and hi == 1.0):
+                    t = lo + (hi - lo) * t
+                times[row, q] = t
+                points[row, q, 0] = pts[i, j, 0]
+                points[row, q, 1] = pts[i, j, 1]
             out_counts[row] = counts[count_at + i]
             row += 1
         count_at += n
@@ -172,3 +217,101 @@ def stack_pieces(core, fixed_ids, fixed_start, pieces, windows, block_points, bl
 
 
 stack_pieces_compiled = kernel(stack_pieces)
+
+
+def ring_pieces(n, parts, part_windows):
+    """The walk around a core ring of ``n`` vertices (:func:`.merger.merge`):
+    ``(fixed_ids, fixed_start, pieces, windows, block_parts)``, the first four
+    :func:`stack_pieces`' tables, ``block_parts`` the part of each block.
+
+    ``parts``: one row per part (the columns :data:`SPAN_A` ...
+    :data:`P_VANISH`), in splice order; ``part_windows``: each part's time
+    window. The walk visits, from the first core vertex no contact chain
+    covers (strictly inside it), every core vertex not covered, in ring
+    order: each one is fixed, and the parts that start there are spliced in
+    after it (a part whose paths replace the whole ring takes the vertex
+    back; a part touching at a point, or cut open and not closed, closes at
+    a copy of it). Where the chains cover the whole ring, the walk is the
+    first part's start alone.
+    """
+    m = parts.shape[0]
+    covered = np.zeros(n, np.bool_)
+    for p in range(m):
+        a, b = parts[p, SPAN_A], parts[p, SPAN_B]
+        inside = b - a - 1  # a + 1 .. b - 1, around the ring
+        if inside >= n:
+            covered[:] = True
+        elif inside > 0:
+            lo = (a + 1) % n
+            covered[lo:lo + inside] = True
+            covered[:max(lo + inside - n, 0)] = True
+    # the parts that start at each vertex, in splice order (a linked list)
+    head = np.full(n, -1, np.int64)
+    after = np.full(m, -1, np.int64)
+    for p in range(m - 1, -1, -1):
+        v = parts[p, SPAN_A] % n
+        after[p] = head[v]
+        head[v] = p
+    first = -1
+    for i in range(n):
+        if not covered[i]:
+            first = i
+            break
+    walk = np.empty(n, np.int64)
+    nw = 0
+    if first < 0:  # a cut part covers the ring; walk from the cut
+        walk[0] = parts[0, SPAN_A] % n
+        nw = 1
+    else:
+        for t in range(n):
+            i = (first + t) % n
+            if not covered[i]:
+                walk[nw] = i
+                nw += 1
+    fixed = np.empty(n + m, np.int64)
+    fixed_start = np.zeros(m + 2, np.int64)
+    pieces = np.zeros((2 * m + 1, PIECE_COLUMNS), np.int64)
+    windows = np.zeros((2 * m + 1, 2))
+    block_parts = np.empty(m, np.int64)
+    nf = nr = npc = nb = 0  # fixed vertices, runs, pieces, blocks so far
+    at = at_r = 0  # where the next block's points and radii start, flattened
+    for e in range(nw):
+        i = walk[e]
+        fixed[nf] = i
+        nf += 1
+        p = head[i]
+        while p >= 0:
+            if parts[p, CLOSED]:  # the part's vertices replace the whole core ring
+                nf -= 1
+            if parts[p, P_ROWS] > 0:
+                if nf > fixed_start[nr]:  # the run of fixed vertices before the block
+                    pieces[npc, KIND], pieces[npc, NUMBER] = RUN, nr
+                    npc += 1
+                    nr += 1
+                    fixed_start[nr] = nf
+                size = parts[p, P_ROWS] * parts[p, P_KNOTS]
+                pieces[npc, KIND], pieces[npc, NUMBER] = BLOCK, nb
+                pieces[npc, ROWS], pieces[npc, KNOTS] = parts[p, P_ROWS], parts[p, P_KNOTS]
+                pieces[npc, POINTS_AT] = at
+                pieces[npc, RADII_AT] = at_r if parts[p, HAS_RADII] else -1
+                pieces[npc, VANISHING] = parts[p, P_VANISH]
+                windows[npc, 0], windows[npc, 1] = part_windows[p, 0], part_windows[p, 1]
+                npc += 1
+                at += size
+                at_r += size if parts[p, HAS_RADII] else 0
+                block_parts[nb] = p
+                nb += 1
+            contact = parts[p, CONTACT]
+            if contact == POINT or (contact == CUT and not parts[p, CLOSED]):
+                fixed[nf] = i  # the loop closes at the same vertex
+                nf += 1
+            p = after[p]
+    if nf > fixed_start[nr]:
+        pieces[npc, KIND], pieces[npc, NUMBER] = RUN, nr
+        npc += 1
+        nr += 1
+        fixed_start[nr] = nf
+    return fixed[:nf], fixed_start[:nr + 1], pieces[:npc], windows[:npc], block_parts[:nb]
+
+
+ring_pieces_compiled = kernel(ring_pieces)

@@ -86,11 +86,11 @@ def choose(dec: Decomposition, auto_ids, growth: dict, chosen: dict, *, source, 
         return paths, {**chosen, **names}, sched, v
 
     def geodesic_growth(density):
-        from .geodesic import geodesic
+        from .geodesic import geodesic_parts
 
-        return {pid: geodesic(dec.parts[pid].c1, dec.parts[pid].c0,
-                              closed=dec.parts[pid].contact == "cut", density=density)
-                for pid in auto_ids}
+        parts = [dec.parts[pid] for pid in auto_ids]
+        batch = geodesic_parts([(p.c1, p.c0, p.contact == "cut") for p in parts], density)
+        return dict(zip(auto_ids, batch))
 
     schedules = ["sequential"] if schedule in (None, "sequential") else [schedule, "sequential"]
     tried = []

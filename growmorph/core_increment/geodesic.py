@@ -49,7 +49,8 @@ first.
 
 A part grows in two compiled calls (:mod:`._geodesic_part`): one from its
 chains to its flat paths, one for the knot sharing and the padding, with
-numpy's ``arctan2`` between them (the motions' keys). The array code below
+numpy's ``arctan2`` between them (the motions' keys); a morph's parts grow
+in one batch of those two calls (:func:`geodesic_parts`). The array code below
 (``_Region``, ``_Source``, ``_Field`` and the functions around them, run by
 ``_geodesic_arrays``) is what those calls do, step by step and bit for bit:
 it grows the parts the compiled calls leave to it (a region with two equal
@@ -60,8 +61,6 @@ graphs beyond ``_DENSE_NODES``.
 import bisect
 
 import numpy as np
-from scipy.sparse import csr_matrix
-from scipy.sparse.csgraph import dijkstra
 
 from ..tolerance import TINY, scale_of
 from ._geodesic_kernels import (
@@ -77,19 +76,22 @@ from ._geodesic_kernels import (
 )
 from ._geodesic_part import (
     DEGENERATE,
+    DONE,
     LARGE_GRAPH,
     NODE_GRAPH,
     NODE_SOURCE,
     UNSURE_ORIENTATION,
     grow_part_compiled,
+    grow_parts_compiled,
     part_graph_compiled,
     part_paths_compiled,
     shared_padded_compiled,
+    shared_padded_parts_compiled,
     vertex_order_compiled,
 )
 from .growing import GrowthPaths
 
-__all__ = ["DEFAULT_SPACING", "geodesic"]
+__all__ = ["DEFAULT_SPACING", "geodesic", "geodesic_parts"]
 
 #: Default C1 densification: no C1 edge longer than this share of the part's size.
 DEFAULT_SPACING = 1 / 24
@@ -329,6 +331,11 @@ def _shortest(d0, w):
     """
     r = len(d0)
     if r > _DENSE_NODES:
+        # scipy only here, for the rare large graph: importing it costs a sixth of a
+        # second, and growmorph imports this module with its front
+        from scipy.sparse import csr_matrix
+        from scipy.sparse.csgraph import dijkstra
+
         # a sparse graph built from its edges: scipy reads the entries of a dense
         # graph below about 1e-8 as "no edge", so a small part would lose them all
         src = np.flatnonzero(np.isfinite(d0))
@@ -426,6 +433,50 @@ def geodesic(c1, c0, closed: bool = False, spacing: float | None = None,
                                                   np.arctan2(u[:, 1], u[:, 0]),
                                                   1e-9 * float(scale), n)
     return GrowthPaths(out_p, counts, radii=out_r, closed=closed)
+
+
+def geodesic_parts(chains, density: float = 1.0) -> list:
+    """:func:`geodesic` of many parts at the default spacing (over ``density``):
+    ``[GrowthPaths]`` for ``chains``, a sequence of ``(c1, c0, closed)``, the same
+    to the bit.
+
+    The parts grow in two compiled calls for all of them
+    (:func:`._geodesic_part.grow_parts`, :func:`._geodesic_part.shared_padded_parts`)
+    with one numpy ``arctan2`` between, where one call of :func:`geodesic`
+    makes two compiled calls and a dozen numpy calls per part: at five
+    parts a morph and some sixty knots a part, the calls cost more than the
+    growth. The parts those calls leave to the caller (unsure orientation,
+    a degenerate region, a large node graph) grow by :func:`geodesic`. A
+    part's arrays are views of the tables of the whole batch.
+    """
+    chains = [(_points(c1), _points(c0), bool(closed)) for c1, c0, closed in chains]
+    if not chains:
+        return []
+    c1s, c0s, closed = zip(*chains)
+    status, pts, rad, owner, knot_at, length, u, step_at, n, scale = grow_parts_compiled(
+        np.concatenate(c1s), np.array([len(c) for c in c1s]), np.concatenate(c0s),
+        np.array([len(c) for c in c0s]), np.array(closed), DEFAULT_SPACING, float(density),
+        _DENSE_NODES, (_BISECTIONS + 1) // 2)
+    # the steps' directions by numpy's arctan2, as geodesic takes them (elementwise:
+    # the same bits in one array as in one per part)
+    ang = np.arctan2(u[:, 1], u[:, 0])
+    points, radii, counts, knots, row_at = shared_padded_parts_compiled(
+        status, pts, rad, owner, knot_at, length, ang, step_at, n, scale)
+    out = []
+    path_at = 0
+    row_at = row_at.tolist()
+    for p, (st, rows, k) in enumerate(zip(status.tolist(), n.tolist(), knots.tolist())):
+        if st != DONE:
+            out.append(geodesic(c1s[p], c0s[p], closed=closed[p], density=density))
+        elif rows == 0:
+            out.append(_pad(pts[:0], rad[:0], owner[:0], 0, closed[p]))
+        else:
+            lo, hi = row_at[p], row_at[p + 1]
+            out.append(GrowthPaths(points[lo:hi].reshape(rows, k, 2),
+                                   counts[path_at:path_at + rows],
+                                   radii=radii[lo:hi].reshape(rows, k), closed=closed[p]))
+            path_at += rows
+    return out
 
 
 def _rings_and_chain(c1, c0, closed):

@@ -29,7 +29,15 @@ import numpy as np
 
 from ..errors import check_choice
 from ..paths import VertexPaths
-from ._merge_kernels import BLOCK, PIECE_COLUMNS, RUN, part_times_compiled, stack_pieces_compiled
+from ._merge_kernels import (
+    CHAIN,
+    CUT,
+    PART_COLUMNS,
+    POINT,
+    part_times_compiled,
+    ring_pieces_compiled,
+    stack_pieces_compiled,
+)
 from .decomposition import VANISH, Decomposition
 from .growing import GrowthPaths
 
@@ -37,6 +45,7 @@ __all__ = ["SCHEDULES", "TIMINGS", "block_times", "merge"]
 
 TIMINGS = ("steps", "arc")
 SCHEDULES = ("simultaneous", "sequential")
+_CONTACTS = {"chain": CHAIN, "point": POINT, "cut": CUT}
 
 
 def block_times(g: GrowthPaths, timing: str, vanish: bool, window):
@@ -78,78 +87,29 @@ def merge(dec: Decomposition, growth: dict, timing: str = "steps",
     if schedule == "sequential" and len({p.kind for p in parts}) == 2:
         window_of = {VANISH: (0.0, 0.5), "grow": (0.5, 1.0)}
     core = dec.core
-    n = len(core)
-    covered = np.zeros(n, bool)  # core vertices strictly inside a contact chain
-    starts = {}
-    for p in parts:
-        a, b = p.span
-        inside = b - a - 1  # a + 1 .. b - 1, around the ring
-        if inside >= n:
-            covered[:] = True
-        elif inside > 0:
-            lo = (a + 1) % n
-            covered[lo:lo + inside] = True
-            covered[:max(lo + inside - n, 0)] = True
-        starts.setdefault(a % n, []).append(p)  # parts are in splice order already
-    if covered.all():  # a cut part covers the ring; walk from the cut
-        first = parts[0].span[0] % n
-    else:
-        first = int(np.flatnonzero(~covered)[0])
-    fixed, fixed_start = [], [0]  # runs of fixed core vertices
-    pieces, windows = [], []  # in ring order: runs and blocks (stack_pieces' table)
-    blocks = []
-    at = [0, 0]  # where the next block's points and radii start, flattened
-
-    def flush():
-        if len(fixed) > fixed_start[-1]:
-            pieces.append((RUN, len(fixed_start) - 1, 0, 0, 0, 0, 0))
-            windows.append((0.0, 0.0))
-            fixed_start.append(len(fixed))
-
-    i = first
-    while True:
-        fixed.append(i)
-        jump = None
-        for p in starts.get(i, ()):
-            g = growth[p.id]
-            if g.closed:  # the part's vertices replace the whole core ring
-                fixed.pop()
-            if len(g):
-                flush()
-                rows, knots = g.points.shape[:2]
-                pieces.append((BLOCK, len(blocks), rows, knots, at[0],
-                               -1 if g.radii is None else at[1], p.kind == VANISH))
-                windows.append(window_of[p.kind])
-                at[0] += rows * knots
-                at[1] += 0 if g.radii is None else rows * knots
-                blocks.append(g)
-            if p.contact == "point" or (p.contact == "cut" and not g.closed):
-                fixed.append(i)  # the loop closes at the same vertex
-            if p.contact in ("chain", "cut"):
-                jump = p.span[1] % n
-        i = (i + 1) % n if jump is None else jump
-        while covered[i] and i != first:
-            i = (i + 1) % n
-        if i == first:
-            break
-    flush()
+    gs = [growth[p.id] for p in parts]
+    table = np.array([(p.span[0], p.span[1], _CONTACTS[p.contact], g.closed, *g.points.shape[:2],
+                       g.radii is not None, p.kind == VANISH) for p, g in zip(parts, gs)],
+                     np.int64).reshape(-1, PART_COLUMNS)
+    part_windows = np.array([window_of[p.kind] for p in parts], np.float64).reshape(-1, 2)
+    fixed, fixed_start, pieces, windows, block_parts = ring_pieces_compiled(
+        len(core), table, part_windows)
+    blocks = [gs[p] for p in block_parts.tolist()]
     return _stack(core, fixed, fixed_start, pieces, windows, blocks, timing)
 
 
 def _stack(core, fixed, fixed_start, pieces, windows, blocks, timing) -> VertexPaths:
     """One VertexPaths from the pieces of the ring, padded once (:mod:`._merge_kernels`).
 
-    ``pieces`` and ``windows`` are the rows of :func:`._merge_kernels.stack_pieces`'s
-    tables, ``blocks`` the parts' GrowthPaths they number.
+    ``fixed``, ``fixed_start``, ``pieces`` and ``windows`` are
+    :func:`._merge_kernels.stack_pieces`' tables (from
+    :func:`._merge_kernels.ring_pieces`), ``blocks`` the parts' GrowthPaths they number.
     """
     flat = [g.points.reshape(-1, 2) for g in blocks]
     radii = [g.radii.ravel() for g in blocks if g.radii is not None]
     k = max([2] + [g.points.shape[1] for g in blocks])
     times, points, counts = stack_pieces_compiled(
-        np.ascontiguousarray(core, dtype=np.float64), np.array(fixed, dtype=np.int64),
-        np.array(fixed_start, dtype=np.int64),
-        np.array(pieces, dtype=np.int64).reshape(-1, PIECE_COLUMNS),
-        np.array(windows, dtype=np.float64).reshape(-1, 2),
+        np.ascontiguousarray(core, dtype=np.float64), fixed, fixed_start, pieces, windows,
         np.concatenate(flat) if flat else np.zeros((0, 2)),
         np.concatenate(radii) if radii else np.zeros(0),
         np.concatenate([g.counts for g in blocks]).astype(np.int64) if blocks

@@ -298,6 +298,33 @@ def test_bent_feet_are_the_array_codes(seed, scale):
         same(g, w)
 
 
+
+@PROPERTY
+@given(st.integers(0, 10**6), st.sampled_from(SCALES))
+def test_feet_into_used_buffers_are_the_feet(seed, scale):
+    # the C0-corner search reuses its buffers round after round: what a call
+    # leaves in them must not reach the next one
+    rng, ring, region, source, field, x, wx = random_part(seed, scale)
+    vo, vi = source.vertex_wedges
+    args = (x, True, *wx, source.a, source.b, source.agrees, vo, vi, source.sigma,
+            *region.kernel_args)
+    want = K.straight_feet_compiled(*args)
+    n, r = len(x), len(field.nodes)
+    dist, foot, sig = rng.normal(size=n), rng.normal(size=(n, 2)), rng.normal(size=n)
+    K.straight_feet_into_compiled(*args, dist, foot, sig, rng.normal(size=(5, len(source.a))))
+    for g, w in zip((dist, foot, sig), want):
+        same(g, w)
+    if not r:
+        return
+    node_args = (field.pts, field.dist, *field.node_wedges, field.node_foot, field.node_sigma,
+                 field.root, 1e-12 * region.scale, *region.kernel_args)
+    want = K.bent_feet_compiled(x, True, *wx, dist, foot, sig, *node_args)
+    via, tried = rng.integers(-3, 3, n), rng.integers(-1, n, r)
+    K.bent_feet_into_compiled(x, True, *wx, dist, foot, sig, *node_args, via,
+                              rng.normal(size=r), tried)
+    for g, w in zip((dist, via, foot, sig), want):
+        same(g, w)
+
 def test_bent_feet_take_the_lowest_node_among_equal_paths():
     # two nodes at the same bound: the lower index wins, as argmin's first minimum
     x = np.array([[0.0, 0.0]])
@@ -509,6 +536,24 @@ def test_lex_order_is_numpy_s_lexsort_and_stable_order_its_stable_argsort(seed, 
     same(K.lex_order_compiled(x, y, y), np.lexsort((y, x)))
     same(K.stable_order_compiled(np.zeros(n)), np.arange(n))  # all equal: as they came
 
+
+
+@PROPERTY
+@given(st.integers(0, 10**6), st.integers(0, 300), st.integers(1, 5))
+def test_lex_order_of_keys_mostly_in_order_is_numpy_s(seed, n, pieces):
+    # runs already in order are copied, not merged: sorted blocks (ties, NaN
+    # last within each) joined end to end, and one block out of place
+    rng = np.random.default_rng(seed)
+    x = np.sort(rng.choice([0.0, 1.0, 2.5, np.nan, -np.inf], n))
+    y = rng.choice([0.0, np.nan, 1.0], n)
+    cuts = np.sort(rng.integers(0, n + 1, pieces))
+    blocks = np.split(x, cuts)
+    rng.shuffle(blocks)
+    for keys in (x, np.concatenate(blocks), x[::-1].copy()):
+        same(K.lex_order_compiled(keys, y, y), np.lexsort((y, keys)))
+        same(K.stable_order_compiled(keys), np.argsort(keys, kind="stable"))
+    ints = np.repeat(np.arange(n // 7 + 1), 7)[:n]
+    same(K.lex_order_compiled(ints, -ints, ints), np.lexsort((ints, -ints, ints)))
 
 def test_lex_order_known_answers():
     same(K.lex_order_compiled(np.array([2, 1, 2, 1]), np.array([0, 5, 0, 5]),

@@ -172,8 +172,15 @@ def spiral_parts(turns, n):
         parts.append((np.array(c1), np.array(c0), closed, spacing, density))
         return real(c1, c0, closed=closed, spacing=spacing, density=density)
 
+    def record_batch(chains):  # the morph's parts grow in one batch
+        chains = list(chains)
+        parts.extend((np.array(c1), np.array(c0), closed, None, 1.0) for c1, c0, closed in chains)
+        return real_batch(chains)
+
+    real_batch = geo.geodesic_parts
     mp = pytest.MonkeyPatch()
     mp.setattr(geo, "geodesic", record)
+    mp.setattr(geo, "geodesic_parts", record_batch)
     try:
         growmorph.morph(disc, body, method="geodesic")
         growmorph.morph(body, disc, method="geodesic")
@@ -404,3 +411,97 @@ def test_a_certain_orientation_is_the_exact_one(seed, tilt, far):
         assert ccw == (exact >= 0) == (geo._area(ring) >= 0)
     if not far and tilt > -6:
         assert certain  # no cancellation near the origin
+
+
+# ------------------------------------------------------------ many parts in one batch
+
+def corridor():
+    """A part whose node graph is past the dense relaxation's size (see above)."""
+    bottom = [[0.0, 0.0]]
+    for k in range(1, 71, 2):
+        bottom += [[k - 0.05, 0.0], [k, 1.5], [k + 0.05, 0.0]]
+    top = [[71.0, 2.0]]
+    for k in range(70, 0, -2):
+        top += [[k + 0.05, 2.0], [k, 0.5], [k - 0.05, 2.0]]
+    return np.array(bottom + [[71.0, 0.0]] + top + [[0.0, 2.0]]), np.array([[0.0, 0.0],
+                                                                            [0.0, 2.0]])
+
+
+def same_batch(chains, density=1.0):
+    got = geo.geodesic_parts(chains, density=density)
+    assert len(got) == len(chains)
+    for g, (c1, c0, closed) in zip(got, chains):
+        same_growth(g, geo.geodesic(c1, c0, closed=closed, density=density))
+        same_growth(g, arrays_of(c1, c0, closed, density=density))
+    return got
+
+
+@PROPERTY
+@given(st.integers(0, 10**6), st.sampled_from(SCALES), st.integers(1, 6),
+       st.sampled_from([1.0, 2.0]))
+def test_a_batch_of_parts_is_each_part_s_growth(seed, scale, count, density):
+    rng = np.random.default_rng(seed)
+    chains = []
+    for k in range(count):
+        if rng.uniform() < 0.3:  # a part around a core
+            outer = 3 * random_star(rng, int(rng.integers(5, 12)), scale, lo=0.8)
+            core = polygon(int(rng.integers(3, 12)), 0.8 * scale, phase=rng.uniform(0, 1))
+            chains.append((*ring_part(core, outer), True))
+        else:
+            c1, c0, _ = star_part(seed + k, scale)
+            chains.append((c1, c0, False))
+    same_batch(chains, density)
+
+
+def test_a_batch_leaves_the_parts_the_compiled_call_cannot_grow_to_geodesic():
+    # a degenerate region, a node graph past the dense size, a sliver of unsure
+    # orientation, a part that moves nothing, between ordinary parts
+    square_c1 = np.array([[0, 0], [0, 1], [2, 1], [2, 0]], float)
+    square_c0 = np.array([[0, 0], [1, 0], [2, 0]], float)
+    pinched = np.array([[0, 0], [0, 2], [1, 1], [2, 2], [2, 1.5], [1, 1], [2, 0.5], [2, 0]],
+                       float)
+    sliver = np.array([[1e8, 1e8], [1e8 + 1, 1e8 + 1e-9], [1e8 + 2, 1e8]])
+    chains = [(square_c1, square_c0, False),
+              (pinched, np.array([[0, 0], [2, 0]], float), False),
+              (*corridor(), False),
+              (sliver, np.array([[1e8, 1e8], [1e8 + 2, 1e8]]), False),
+              (*ring_part(polygon(7, 0.8), SQUARE), True)]
+    assert [status_of(c1, c0, closed) for c1, c0, closed in chains[:3]] == \
+        [P.DONE, P.DEGENERATE, P.LARGE_GRAPH]
+    got = same_batch(chains)
+    assert got[2].counts.max() > 20
+    same_batch(chains, density=2.0)
+    assert geo.geodesic_parts([]) == []
+
+
+def test_a_batch_holds_the_compiled_tables_of_its_parts():
+    # grow_parts lays the parts' flat paths end to end, shared_padded_parts their
+    # padded tables: each part's slice is grow_part's and shared_padded's
+    c1s = [np.array([[0, 0], [0, 1], [2, 1], [2, 0]], float),
+           np.array([[0, 0], [0, 2], [4, 2], [4, 0]], float)]
+    c0s = [np.array([[0, 0], [1, 0], [2, 0]], float), np.array([[0, 0], [2, -0.3], [4, 0]])]
+    status, pts, rad, owner, knot_at, length, u, step_at, n, scale = P.grow_parts_compiled(
+        np.concatenate(c1s), np.array([4, 4]), np.concatenate(c0s), np.array([3, 3]),
+        np.array([False, False]), geo.DEFAULT_SPACING, 1.0, geo._DENSE_NODES, 9)
+    ang = np.arctan2(u[:, 1], u[:, 0])
+    points, radii, counts, knots, row_at = P.shared_padded_parts_compiled(
+        status, pts, rad, owner, knot_at, length, ang, step_at, n, scale)
+    path_at = 0
+    none = np.zeros((0, 2))
+    for p in range(2):
+        st, flat, *_ = P.grow_part_compiled(c1s[p], c0s[p], False, np.nan, geo.DEFAULT_SPACING,
+                                            1.0, geo._DENSE_NODES, 9, none, 0, none)
+        assert st == status[p] == P.DONE
+        lo, hi, slo, shi = knot_at[p], knot_at[p + 1], step_at[p], step_at[p + 1]
+        for got, want in zip((pts[lo:hi], rad[lo:hi], owner[lo:hi], length[slo:shi],
+                              u[slo:shi]), (flat[0], flat[1], flat[2], flat[4], flat[5])):
+            same(got, want)
+        assert (n[p], scale[p]) == (flat[3], flat[6])
+        out_p, out_r, cnt = P.shared_padded_compiled(flat[0], flat[1], flat[2], flat[4],
+                                                     np.arctan2(flat[5][:, 1], flat[5][:, 0]),
+                                                     1e-9 * flat[6], flat[3])
+        assert knots[p] == out_p.shape[1]
+        same(points[row_at[p]:row_at[p + 1]], out_p.reshape(-1, 2))
+        same(radii[row_at[p]:row_at[p + 1]], out_r.ravel())
+        same(counts[path_at:path_at + n[p]], cnt)
+        path_at += n[p]

@@ -5,7 +5,7 @@ from hypothesis import strategies as st
 from shapely.geometry import Polygon
 
 from growmorph import InvalidShapeError, UnsupportedShapeError, as_ring, proper_crossings, resample
-from growmorph.geometry import crossing_frames, signed_area
+from growmorph.geometry import crossing_frames, distinct_vertices_compiled, signed_area
 
 from ..conftest import square
 
@@ -443,3 +443,46 @@ def test_without_repeats_drops_each_vertex_equal_to_the_one_before_it_cyclically
     assert without_repeats([[1, 0], [0, 1], [1, 1]]).tolist() == [[1, 0], [0, 1], [1, 1]]
     assert without_repeats([[2, 3]] * 4).tolist() == []
     assert without_repeats(np.zeros((0, 2))).shape == (0, 2)
+
+
+def numpy_distinct_vertices(pts):
+    """``distinct_vertices`` as numpy computed it before it was compiled."""
+    if not np.isfinite(pts).all():
+        return int(np.flatnonzero(~np.isfinite(pts).all(axis=1))[0]), None, None, None
+    keep = np.ones(len(pts), bool)
+    keep[1:] = np.any(pts[1:] != pts[:-1], axis=1)
+    if len(pts) > 1:
+        keep[0] = bool(np.any(pts[0] != pts[-1]))
+    if len(pts) and not keep.any():
+        keep[0] = True
+    kept = pts[keep]
+    lo = kept.min(axis=0) if len(kept) else None
+    hi = kept.max(axis=0) if len(kept) else None
+    return -1, kept, lo, hi
+
+
+@settings(max_examples=200, deadline=None, derandomize=True)
+@given(st.lists(st.tuples(st.sampled_from([0.0, -0.0, 1.0, 2.5, -3.0, 1e300, np.nan, np.inf]),
+                          st.sampled_from([0.0, -0.0, 1.0, -1.0, 7.0, -np.inf])),
+                max_size=9))
+def test_distinct_vertices_is_the_numpy_pass(rows):
+    pts = np.array(rows, dtype=np.float64).reshape(-1, 2)
+    bad, kept, lo, hi = distinct_vertices_compiled(pts)
+    want_bad, want_kept, want_lo, want_hi = numpy_distinct_vertices(pts)
+    assert bad == want_bad
+    if bad >= 0:
+        return
+    assert kept.shape == want_kept.shape and kept.tobytes() == want_kept.tobytes()
+    if len(kept):  # the box's values (the sign of a zero corner is not read)
+        np.testing.assert_array_equal(lo, want_lo)
+        np.testing.assert_array_equal(hi, want_hi)
+
+
+def test_distinct_vertices_known_answers():
+    bad, kept, lo, hi = distinct_vertices_compiled(
+        np.array([[0, 0], [0, 0], [2, 0], [2, 2], [0, 2], [0, 0]], float))
+    assert bad == -1 and kept.tolist() == [[2, 0], [2, 2], [0, 2], [0, 0]]
+    assert lo.tolist() == [0, 0] and hi.tolist() == [2, 2]
+    assert distinct_vertices_compiled(np.array([[1, 1], [1, 1.0]]))[1].tolist() == [[1, 1]]
+    assert distinct_vertices_compiled(np.array([[1, 1], [np.inf, 1.0]]))[0] == 1
+    assert distinct_vertices_compiled(np.zeros((0, 2)))[1].shape == (0, 2)

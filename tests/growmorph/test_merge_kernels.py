@@ -7,9 +7,14 @@ from hypothesis import strategies as st
 
 from growmorph.core_increment._merge_kernels import (
     BLOCK,
+    CHAIN,
+    CUT,
+    PART_COLUMNS,
     PIECE_COLUMNS,
+    POINT,
     RUN,
     part_times_compiled,
+    ring_pieces_compiled,
     stack_pieces_compiled,
 )
 from growmorph.core_increment.growing import GrowthPaths
@@ -177,3 +182,124 @@ def test_merge_covers_chains_that_pass_the_ring_start(span):
     paths = merge(dec, {0: g})
     inside = (e - s - 1)
     assert len(paths) == n - inside + 1  # the chain's inner vertices left, one moving vertex in
+
+
+@pytest.mark.parametrize("radii", [
+    np.array([[0.0, 1.0, 2.0], [0.0, np.nan, np.nan]]),  # NaN: steps, as numpy did
+    np.array([[0.0, np.nan, np.nan], [0.0, 1.0, 2.0]]),  # the NaN first
+    np.zeros((2, 3)),  # nothing moves: steps
+    None,
+])
+@pytest.mark.parametrize("timing, vanish", [("steps", False), ("arc", True), ("arc", False)])
+def test_a_stacked_block_s_times_are_its_block_times(radii, timing, vanish):
+    # stack_pieces writes a block's times itself: the same numbers as block_times, padded
+    points = np.array([[[0.0, 0.0], [3.0, 4.0], [3.0, 4.0]], [[0.0, 0.0], [0.0, 1.0], [0.0, 3.0]]])
+    g = GrowthPaths(points, np.array([2, 3]), radii)
+    window = (0.5, 1.0)
+    got = stack_pieces_compiled(
+        np.zeros((1, 2)), np.zeros(0, np.int64), np.zeros(1, np.int64),
+        np.array([[BLOCK, 0, 2, 3, 0, -1 if radii is None else 0, vanish]], np.int64),
+        np.array([window]), points.reshape(-1, 2),
+        np.zeros(0) if radii is None else radii.ravel(), g.counts, timing == "arc", 5)
+    times, pts, _ = block_times(g, timing, vanish, window)
+    assert got[0].tobytes() == np.concatenate([times, times[:, -1:], times[:, -1:]], 1).tobytes()
+    assert got[1].tobytes() == np.concatenate([pts, pts[:, -1:], pts[:, -1:]], 1).tobytes()
+
+
+def python_ring_pieces(n, parts, part_windows):
+    """The walk as ``merger.merge`` did it in Python before it was compiled."""
+    covered = np.zeros(n, bool)
+    starts = {}
+    for p, row in enumerate(parts.tolist()):
+        a, b = row[0], row[1]
+        inside = b - a - 1
+        if inside >= n:
+            covered[:] = True
+        elif inside > 0:
+            lo = (a + 1) % n
+            covered[lo:lo + inside] = True
+            covered[:max(lo + inside - n, 0)] = True
+        starts.setdefault(a % n, []).append(p)
+    first = int(parts[0, 0]) % n if covered.all() else int(np.flatnonzero(~covered)[0])
+    fixed, fixed_start, pieces, windows, blocks = [], [0], [], [], []
+    at = [0, 0]
+
+    def flush():
+        if len(fixed) > fixed_start[-1]:
+            pieces.append((RUN, len(fixed_start) - 1, 0, 0, 0, 0, 0))
+            windows.append((0.0, 0.0))
+            fixed_start.append(len(fixed))
+
+    i = first
+    while True:
+        fixed.append(i)
+        jump = None
+        for p in starts.get(i, ()):
+            a, b, contact, closed, rows, knots, has_radii, vanish = parts[p].tolist()
+            if closed:
+                fixed.pop()
+            if rows:
+                flush()
+                pieces.append((BLOCK, len(blocks), rows, knots, at[0],
+                               at[1] if has_radii else -1, vanish))
+                windows.append(tuple(part_windows[p]))
+                at[0] += rows * knots
+                at[1] += rows * knots if has_radii else 0
+                blocks.append(p)
+            if contact == POINT or (contact == CUT and not closed):
+                fixed.append(i)
+            if contact in (CHAIN, CUT):
+                jump = b % n
+        i = (i + 1) % n if jump is None else jump
+        while covered[i] and i != first:
+            i = (i + 1) % n
+        if i == first:
+            break
+    flush()
+    return (np.array(fixed, np.int64), np.array(fixed_start, np.int64),
+            np.array(pieces, np.int64).reshape(-1, PIECE_COLUMNS),
+            np.array(windows, np.float64).reshape(-1, 2), np.array(blocks, np.int64))
+
+
+@st.composite
+def ring_parts(draw):
+    """A core ring's parts in splice order: chains (apart, or overlapping
+    one another's span), point contacts; or one part cut open around the ring
+    (one shape inside the other), its paths replacing the ring or not."""
+    n = draw(st.integers(3, 14))
+    cut = draw(st.integers(0, 3)) == 0
+    m = 1 if cut else draw(st.integers(0, 6))
+    rows = []
+    for _ in range(m):
+        contact = CUT if cut else draw(st.sampled_from([CHAIN, CHAIN, POINT]))
+        a = draw(st.integers(0, n - 1))
+        b = a if contact == POINT else a + n if contact == CUT else a + draw(st.integers(1, n))
+        closed = contact == CUT and draw(st.booleans())
+        rows.append((a, b, contact, closed, draw(st.integers(0, 3)), draw(st.integers(2, 4)),
+                     draw(st.booleans()), draw(st.booleans())))
+    rows.sort(key=lambda r: r[0])
+    table = np.array(rows, np.int64).reshape(-1, PART_COLUMNS)
+    windows = np.array([(0.0, 0.5) if r[7] else (0.5, 1.0) for r in rows]).reshape(-1, 2)
+    return n, table, windows
+
+
+@settings(max_examples=300, deadline=None, derandomize=True)
+@given(ring_parts())
+def test_ring_pieces_is_the_python_walk(case):
+    n, table, windows = case
+    got = ring_pieces_compiled(n, table, windows)
+    want = python_ring_pieces(n, table, windows)
+    for x, y in zip(got, want):
+        assert x.shape == y.shape and x.dtype == y.dtype and x.tobytes() == y.tobytes()
+
+
+def test_ring_pieces_known_walk():
+    # a chain over core vertices 1..3 and a point contact at 5 on a ring of 6
+    table = np.array([(1, 3, CHAIN, 0, 2, 2, 0, 0), (5, 5, POINT, 0, 1, 3, 1, 1)], np.int64)
+    fixed, fixed_start, pieces, windows, blocks = ring_pieces_compiled(
+        6, table, np.array([(0.0, 1.0), (0.0, 0.5)]))
+    assert fixed.tolist() == [0, 1, 3, 4, 5, 5]  # 2 covered; 5 closes the point part
+    assert fixed_start.tolist() == [0, 2, 5, 6]
+    assert pieces[:, 0].tolist() == [RUN, BLOCK, RUN, BLOCK, RUN]
+    assert pieces[3].tolist() == [BLOCK, 1, 1, 3, 4, 0, 1]
+    assert blocks.tolist() == [0, 1] and windows[3].tolist() == [0.0, 0.5]

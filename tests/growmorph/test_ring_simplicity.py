@@ -148,15 +148,17 @@ def exact_orientation(p1, p2, q):
 
 
 @settings(max_examples=500, deadline=None)
-@given(st.lists(st.integers(-10**6, 10**6), min_size=4, max_size=4), st.floats(0, 1),
+@given(st.lists(st.integers(-10**6, 10**6), min_size=4, max_size=4), st.integers(0, 1024),
        st.integers(-3, 3))
-def test_the_orientation_is_exact_away_from_double_double_limits(coords, s, ulps):
+def test_the_orientation_is_exact_away_from_double_double_limits(coords, k, ulps):
     # a point on a segment's line up to a few ulps: the filter fails and the
     # double-double decides; for coordinates of a few dozen bits it is exact (GEOS's
     # is not exact arithmetic: for 1e-33 against 219 its sign may be wrong, and
     # that sign is the one the verdicts must follow)
+    # a point on the segment, exactly (a few dozen bits each; a point much nearer the
+    # origin than the ends, 1e-80 against 0.05, is beyond the double-double too)
     p1, p2 = np.array(coords[:2]) / 64.0, np.array(coords[2:]) / 64.0
-    q = p1 + s * (p2 - p1)
+    q = p1 + (k / 1024) * (p2 - p1)
     if ulps:  # off the line by a few ulps of the coordinates' size (not of a subnormal:
         # products of those underflow, and GEOS's filter then calls the point on the line)
         q[1] = q[1] + ulps * np.spacing(max(abs(q[1]), 1 / 64))
