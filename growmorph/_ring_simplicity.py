@@ -52,9 +52,11 @@ Written plain and compiled at import by :func:`growmorph._jit.kernel`.
 import numpy as np
 
 from ._jit import kernel
+from ._paths_kernel import planar_frames
 
 __all__ = ["COLLAPSED", "NOT_FINITE", "NOT_SIMPLE", "SIMPLE", "frames_simple_compiled",
-           "geos_orientation_compiled", "segments_meet_badly_compiled"]
+           "geos_orientation_compiled", "path_frames_simple_compiled",
+           "segments_meet_badly_compiled"]
 
 #: :func:`frames_simple`'s verdicts.
 SIMPLE, NOT_SIMPLE, COLLAPSED, NOT_FINITE = 0, 1, 2, 3
@@ -400,3 +402,15 @@ def frames_simple(frames):
 
 
 frames_simple_compiled = kernel(frames_simple)
+
+
+def path_frames_simple(ts, times, points, counts):
+    """:func:`frames_simple` of the frames of linear 2D vertex paths at the sorted ``ts``
+    (:func:`growmorph._paths_kernel.planar_frames`' numbers): one compiled call per
+    chunk of frames, where the certificate's two threads each hand the GIL back and
+    forth at every call."""
+    out = np.empty((len(ts), times.shape[0], 2))
+    return frames_simple_compiled(planar_frames(ts, times, points, counts, out))
+
+
+path_frames_simple_compiled = kernel(path_frames_simple)

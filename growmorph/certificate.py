@@ -92,8 +92,12 @@ from ._certificate_kernels import (
     traces_compiled,
 )
 from ._first_failure import first_failure
-from ._paths_kernel import planar_frames
-from ._ring_simplicity import NOT_FINITE, SIMPLE, frames_simple_compiled
+from ._ring_simplicity import (
+    NOT_FINITE,
+    SIMPLE,
+    frames_simple_compiled,
+    path_frames_simple_compiled,
+)
 from .geometry import crossing_frames, without_repeats
 from .tolerance import TINY, scale_of, tol
 
@@ -354,19 +358,18 @@ def _ring_test(morph):
         times, points = np.ascontiguousarray(vp.times), np.ascontiguousarray(vp.points)
         counts = np.ascontiguousarray(vp.counts)
 
-        def frames_at(ts):
-            out = np.empty((len(ts), len(times), 2))
-            return planar_frames(np.ascontiguousarray(ts, dtype=np.float64), times, points,
-                                 counts, out)
+        def verdicts_at(ts):
+            return path_frames_simple_compiled(np.ascontiguousarray(ts, dtype=np.float64),
+                                               times, points, counts)
     else:
-        frames_at = morph.frames
+        def verdicts_at(ts):
+            return frames_simple_compiled(np.ascontiguousarray(morph.frames(ts)))
 
     def test(ts):
-        verdicts = frames_simple_compiled(frames_at(ts))
-        bad = np.flatnonzero(verdicts != SIMPLE)
-        if not len(bad):
+        verdicts = verdicts_at(ts)
+        if not verdicts.any():  # all SIMPLE
             return None, None
-        k = int(bad[0])
+        k = int(np.flatnonzero(verdicts != SIMPLE)[0])
         if verdicts[k] == NOT_FINITE:
             return k, "coordinates that are not finite numbers"
         from shapely.geometry import Polygon

@@ -16,6 +16,9 @@ from growmorph._ring_simplicity import (
 from growmorph._ring_simplicity import (
     geos_orientation_compiled as geos_orientation,
 )
+from growmorph._ring_simplicity import (
+    path_frames_simple_compiled as path_frames_simple,
+)
 
 
 def geos_verdicts(frames):
@@ -139,6 +142,18 @@ def test_every_frame_of_real_morphs_gets_geos_verdict(dev_pairs):
             for v in got:
                 seen[v] = seen.get(v, 0) + 1
     assert seen[SIMPLE] > 100 and seen[NOT_SIMPLE] > 100  # both kinds were met
+
+
+def test_the_frames_of_paths_are_tested_as_the_morph_evaluates_them(dev_pairs):
+    ts = np.linspace(0.0, 1.0, 33)
+    for pair in dev_pairs[:6]:
+        for method in ("linear", "geodesic"):
+            m = growmorph.morph(pair["source"], pair["target"], method=method)
+            vp = m.paths
+            got = path_frames_simple(ts, np.ascontiguousarray(vp.times),
+                                     np.ascontiguousarray(vp.points),
+                                     np.ascontiguousarray(vp.counts))
+            assert got.tolist() == verdicts(m.frames(ts)), (pair["name"], method)
 
 
 def exact_orientation(p1, p2, q):
