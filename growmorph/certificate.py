@@ -64,8 +64,8 @@ when its search is done (:mod:`growmorph._first_failure`). Frames at or
 after the first crossing, or after an invalid frame already found, are not
 tested: a morph that goes wrong early costs little, on one thread too. The
 verdict is the one a single thread gives (the same on the 720 morphs of the
-dev corpora, and tests pin it); handing work to the helper costs about 0.1
-ms, so morphs under about 250 vertices stay on one thread.
+dev corpora, and tests pin it); handing work to the helper costs about
+0.1-0.2 ms, so morphs under about 200 vertices stay on one thread.
 
 Three ways to go further were measured and left: sampling GEOS only near
 contacts found by the exact search covers most frames of growth morphs
@@ -105,9 +105,10 @@ from .tolerance import TINY, scale_of, tol
 _SLABS = 4
 
 #: Vertices times sampled frames from which a helper thread pays: handing work
-#: to another thread and back costs about 0.1 ms, what a 200-vertex morph's
-#: certificate would gain.
-_THREADED_WORK = 250 * 199
+#: to another thread and back costs about 0.1-0.2 ms, what a morph of 150-200
+#: vertices gains (dev morphs of 200-250 vertices: 1.7 ms on one thread, 1.4 on
+#: two; 150-200: 1.1-1.2 ms either way).
+_THREADED_WORK = 200 * 199
 
 __all__ = ["Validity", "first_crossing_time", "invalid_frames", "ring_frame_problems",
            "validity"]
@@ -278,7 +279,7 @@ def validity(morph, frames: int = 201, threads: int | None = None) -> Validity:
         1 runs the certificate on the calling thread. By default, where the
         process may use two cores or more, a helper thread runs the crossing
         search while the calling thread tests the sampled frames, and then
-        joins it (:mod:`growmorph._first_failure`), for morphs of about 250
+        joins it (:mod:`growmorph._first_failure`), for morphs of about 200
         vertices and more (below that the handover costs what it saves).
         The answer is the same either way.
 
