@@ -11,6 +11,7 @@ import shapely
 from shapely.geometry import MultiPolygon, Polygon
 
 from ._jit import kernel
+from ._ring_simplicity import SIMPLE, frames_simple_compiled
 from .errors import InvalidOptionError, InvalidShapeError, UnsupportedShapeError
 from .tolerance import scale_of, tol
 
@@ -199,8 +200,9 @@ def as_ring(shape, name: str = "shape") -> np.ndarray:
     # simplicity before area: a bow tie has zero signed area but is a crossing.
     # With three distinct vertices and no holes, GEOS's polygon validity is
     # the ring's simplicity (no two edges meet but neighbours at their shared
-    # vertex), which skips building the polygon and its topology graph.
-    if not shapely.is_simple(shapely.linearrings(pts)):
+    # vertex): GEOS's own test, compiled (growmorph._ring_simplicity), with no
+    # geometry built at all.
+    if frames_simple_compiled(pts[None]) != SIMPLE:
         raise InvalidShapeError(
             f"{name}: the outline is not simple "
             f"({shapely.is_valid_reason(Polygon(pts))}); remove the self-intersection or loop"
