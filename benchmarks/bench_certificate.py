@@ -110,6 +110,15 @@ def median_ms_each(fns, runs):
     return [1e3 * float(np.median(t)) for t in ts]
 
 
+def banded(rows, methods):
+    """``(method, band label, rows)`` of every method and size band that has morphs."""
+    for method in methods:
+        for lo, hi in BANDS:
+            sel = [r for r in rows if r[0] == method and lo <= r[1] < hi]
+            if sel:
+                yield method, (f"{lo}-{hi - 1}" if hi < 10**9 else f">= {lo}"), sel
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("pairs", nargs="?", default=str(DEFAULT_PAIRS))
@@ -140,29 +149,19 @@ def main(argv=None):
     print(f"{len(pairs)} dev pairs, {len(rows)} morphs, median of {args.runs} calls per morph")
     print("\n| method | vertices M | morphs | certified | validity ms | validity, 1 thread ms "
           "| sampled is_valid ms | ratio |\n|---|---|---|---|---|---|---|---|")
-    for method in args.methods.split(","):
-        for lo, hi in BANDS:
-            sel = [r for r in rows if r[0] == method and lo <= r[1] < hi]
-            if not sel:
-                continue
-            va = np.median([r[3] for r in sel])
-            v1 = np.median([r[4] for r in sel])
-            sa = np.median([r[5] for r in sel])
-            band = f"{lo}-{hi - 1}" if hi < 10**9 else f">= {lo}"
-            print(f"| {method} | {band} | {len(sel)} | {sum(r[2] for r in sel)} | {va:.1f} "
-                  f"| {v1:.1f} | {sa:.1f} | {va / sa:.2f} |")
+    for method, band, sel in banded(rows, args.methods.split(",")):
+        va = np.median([r[3] for r in sel])
+        v1 = np.median([r[4] for r in sel])
+        sa = np.median([r[5] for r in sel])
+        print(f"| {method} | {band} | {len(sel)} | {sum(r[2] for r in sel)} | {va:.1f} "
+              f"| {v1:.1f} | {sa:.1f} | {va / sa:.2f} |")
     print("\nthe 199 sampled inner frames' test alone, on the same frames\n\n"
           "| method | vertices M | morphs | compiled ms | GEOS is_simple ms | ratio "
           "| morphs with every verdict the same |\n|---|---|---|---|---|---|---|")
-    for method in args.methods.split(","):
-        for lo, hi in BANDS:
-            sel = [r for r in rows if r[0] == method and lo <= r[1] < hi]
-            if not sel:
-                continue
-            ours, geos = np.median([r[6] for r in sel]), np.median([r[7] for r in sel])
-            band = f"{lo}-{hi - 1}" if hi < 10**9 else f">= {lo}"
-            print(f"| {method} | {band} | {len(sel)} | {ours:.2f} | {geos:.2f} | {ours / geos:.2f} "
-                  f"| {sum(r[8] for r in sel)} |")
+    for method, band, sel in banded(rows, args.methods.split(",")):
+        ours, geos = np.median([r[6] for r in sel]), np.median([r[7] for r in sel])
+        print(f"| {method} | {band} | {len(sel)} | {ours:.2f} | {geos:.2f} | {ours / geos:.2f} "
+              f"| {sum(r[8] for r in sel)} |")
     print("\nload average at end: " + " ".join(f"{x:.2f}" for x in os.getloadavg()))
 
 

@@ -31,7 +31,7 @@ from ._growable import grown_compiled
 from ._jit import kernel
 from .tolerance import TINY
 
-__all__ = ["crossing_candidates_compiled", "simplify_compiled",
+__all__ = ["crossing_candidates_compiled", "first_crossings_compiled", "simplify_compiled",
            "traces_compiled"]
 
 
@@ -518,6 +518,16 @@ def crossing_candidates(times, xs, ys, counts, nxt, prv, eps, scale, slabs):
 
 
 crossing_candidates_compiled = kernel(crossing_candidates)
+
+
+def first_crossings(times, points, counts, nxt, prv, eps, scale, slabs):
+    """:func:`simplify` and :func:`crossing_candidates` in one call (one hand-over of
+    the GIL: the certificate's helper thread runs it first thing)."""
+    times, xs, ys, counts = simplify_compiled(times, points, counts, scale)
+    return crossing_candidates_compiled(times, xs, ys, counts, nxt, prv, eps, scale, slabs)
+
+
+first_crossings_compiled = kernel(first_crossings)
 
 
 

@@ -86,11 +86,7 @@ from typing import NamedTuple
 import numpy as np
 import shapely
 
-from ._certificate_kernels import (
-    crossing_candidates_compiled,
-    simplify_compiled,
-    traces_compiled,
-)
+from ._certificate_kernels import first_crossings_compiled, traces_compiled
 from ._first_failure import first_failure
 from ._ring_simplicity import (
     NOT_FINITE,
@@ -188,6 +184,13 @@ def first_crossing_time(morph, eps: float | None = None):
     >>> round(first_crossing_time(PathMorph(sq, end, vp, "linear")), 6)
     0.5
     """
+    setting = _search_setting(morph, eps)
+    return None if setting is None else _first_open(morph, *first_crossings_compiled(*setting))
+
+
+def _search_setting(morph, eps=None):
+    """What :func:`growmorph._certificate_kernels.first_crossings` takes for the morph,
+    or None where there is nothing to search (a triangle)."""
     vp = morph.paths
     _check_planar(vp)
     m = len(vp)
@@ -197,10 +200,13 @@ def first_crossing_time(morph, eps: float | None = None):
     scale = scale_of(vp.points.reshape(-1, 2))  # dropping straight knots keeps the box
     eps = tol.collinear * scale if eps is None else eps
     nxt, prv = _ring_neighbours(rings, m)
-    times, xs, ys, counts = simplify_compiled(vp.times, vp.points, vp.counts, scale)
-    t, cv, ce, after = crossing_candidates_compiled(times, xs, ys, counts, nxt, prv, float(eps),
-                                                    scale, _SLABS)
-    if len(rings) > 1 and len(t):
+    return (np.ascontiguousarray(vp.times), np.ascontiguousarray(vp.points),
+            np.ascontiguousarray(vp.counts), nxt, prv, float(eps), scale, _SLABS)
+
+
+def _first_open(morph, t, cv, ce, after):
+    """The first of the crossings ``(t, v, e, after)`` whose rings are open then, or None."""
+    if len(morph.rings) > 1 and len(t):
         t = t[_rings_open(morph, cv, ce, after)]
     return float(t.min()) if len(t) else None
 
@@ -337,7 +343,12 @@ def _crossing_search(morph, frames):
     """The first crossing's search: exact for linear paths, on ``4 * frames`` samples for
     cubic ones."""
     if getattr(morph, "interpolation", "linear") != "cubic":
-        return lambda: first_crossing_time(morph)
+        # the setting here, on the calling thread: the helper then starts with the
+        # compiled search, without the GIL, instead of holding it up for its Python
+        setting = _search_setting(morph)
+        if setting is None:
+            return lambda: None
+        return lambda: _first_open(morph, *first_crossings_compiled(*setting))
 
     def sampled():
         ts = np.linspace(0.0, 1.0, 4 * frames)
