@@ -31,7 +31,8 @@ from ._growable import grown_compiled
 from ._jit import kernel
 from .tolerance import TINY
 
-__all__ = ["crossing_candidates_compiled", "first_crossings_compiled", "simplify_compiled",
+__all__ = ["COLLAPSED_END", "LOOK_CLOSER", "TRACED", "crossing_candidates_compiled",
+           "first_crossings_compiled", "simplify_compiled", "traced_end_compiled",
            "traces_compiled"]
 
 
@@ -575,3 +576,30 @@ def traces(ring, shape, off_tol):
 
 
 traces_compiled = kernel(traces)
+
+
+#: :func:`traced_end`'s verdicts: the frame runs along the input; it has fewer
+#: than three distinct vertices; anything else (not finite, or not recognised:
+#: the caller looks closer).
+TRACED, COLLAPSED_END, LOOK_CLOSER = 0, 1, 2
+
+
+def traced_end(frame, shape, off_tol):
+    """An end frame against its input in one call: :data:`TRACED` where, finite and
+    without its repeated vertices (cyclically), it :func:`traces` ``shape``."""
+    m = frame.shape[0]
+    ring = np.empty((m, 2))
+    n = 0
+    for j in range(m):
+        x, y = frame[j, 0], frame[j, 1]
+        if not (np.isfinite(x) and np.isfinite(y)):
+            return LOOK_CLOSER
+        if m == 1 or x != frame[j - 1, 0] or y != frame[j - 1, 1]:  # j - 1 = -1: the last
+            ring[n, 0], ring[n, 1] = x, y
+            n += 1
+    if n < 3:
+        return COLLAPSED_END
+    return TRACED if traces_compiled(ring[:n], shape, off_tol) else LOOK_CLOSER
+
+
+traced_end_compiled = kernel(traced_end)

@@ -86,8 +86,15 @@ from typing import NamedTuple
 import numpy as np
 import shapely
 
-from ._certificate_kernels import first_crossings_compiled, traces_compiled
+from ._certificate_kernels import (
+    COLLAPSED_END,
+    TRACED,
+    first_crossings_compiled,
+    traced_end_compiled,
+    traces_compiled,
+)
 from ._first_failure import first_failure
+from ._paths_kernel import planar_frames
 from ._ring_simplicity import (
     NOT_FINITE,
     SIMPLE,
@@ -453,16 +460,31 @@ def _endpoint_mismatch(morph):
     else (None, '')."""
     from shapely.geometry import Polygon
 
-    for t, shape in ((0.0, morph.source), (1.0, morph.target)):
-        ring = np.asarray(morph.at(t))
+    vp = morph.paths
+    linear = getattr(morph, "interpolation", "linear") == "linear" and vp.dim == 2
+    if linear:  # both ends in one compiled pass over the paths
+        ends = planar_frames(np.array([0.0, 1.0]), np.ascontiguousarray(vp.times),
+                             np.ascontiguousarray(vp.points), np.ascontiguousarray(vp.counts),
+                             np.empty((2, len(vp), 2)))
+    for k, (t, shape) in enumerate(((0.0, morph.source), (1.0, morph.target))):
+        shape = np.ascontiguousarray(shape, dtype=np.float64)
+        mismatch = (t, f"the frame at t = {t:g} is not the input shape")
+        if linear:
+            # the usual case in one compiled call: finite, repeats dropped, traced
+            verdict = traced_end_compiled(ends[k], shape, _off_tolerance(shape))
+            if verdict == TRACED:
+                continue
+            if verdict == COLLAPSED_END:
+                return mismatch
+            ring = ends[k]
+        else:
+            ring = np.asarray(morph.at(t))
         if why := _not_finite(ring):
             return t, f"the frame at t = {t:g} has {why}"
         ring = without_repeats(ring)
-        shape = np.asarray(shape, float)
-        mismatch = (t, f"the frame at t = {t:g} is not the input shape")
         if len(ring) < 3:
             return mismatch
-        if _traces(ring, shape):
+        if not linear and _traces(ring, shape):
             continue
         want = shapely.make_valid(Polygon(shape))
         got = shapely.make_valid(Polygon(ring))  # what a frame fills (spikes drop out)
@@ -484,7 +506,12 @@ def _traces(ring, shape) -> bool:
     """
     shape = np.ascontiguousarray(shape, dtype=np.float64)
     return bool(traces_compiled(np.ascontiguousarray(ring, dtype=np.float64), shape,
-                                max(tol.length * scale_of(shape), _rounding(shape))))
+                                _off_tolerance(shape)))
+
+
+def _off_tolerance(shape) -> float:
+    """How far off the input's edge a vertex of a frame tracing it may lie (see :func:`_traces`)."""
+    return max(tol.length * scale_of(shape), _rounding(shape))
 
 
 def _rounding(points) -> float:

@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 
 import growmorph
 from growmorph import PathMorph, VertexPaths
-from growmorph._certificate_kernels import EDGE_ROW, VERTEX_ROW
+from growmorph._certificate_kernels import COLLAPSED_END, EDGE_ROW, LOOK_CLOSER, TRACED, VERTEX_ROW
 from growmorph._certificate_kernels import contacts_compiled as contacts
 from growmorph._certificate_kernels import crossing_candidates_compiled as crossing_candidates
 from growmorph._certificate_kernels import crossings_after_compiled as crossings_after
@@ -23,6 +23,7 @@ from growmorph._certificate_kernels import pair_order_compiled as pair_order
 from growmorph._certificate_kernels import piece_contacts_compiled as piece_contacts
 from growmorph._certificate_kernels import proper_compiled as proper
 from growmorph._certificate_kernels import simplify_compiled as simplify
+from growmorph._certificate_kernels import traced_end_compiled as traced_end
 from growmorph._certificate_kernels import traces_compiled as traces
 from growmorph._certificate_kernels import vertex_pieces_compiled as vertex_pieces
 from growmorph.certificate import _ring_neighbours, _traces, first_crossing_time
@@ -209,6 +210,19 @@ def test_traces_measures_the_distance_off_an_edge_against_the_tolerance():
     for off, ok in ((0.5e-3, True), (2e-3, False)):
         ring = np.array([[0, 0], [1, off], [2, 0], [2, 2], [0, 2]], float)
         assert bool(traces(ring, sq, 1e-3)) is ok
+
+
+def test_an_end_frame_is_traced_after_its_repeats_go_and_looked_at_closer_otherwise():
+    sq = np.array(square(0, 0, 2), float)
+    stacked = np.array([[0, 0], [0, 0], [1, 0], [2, 0], [2, 2], [2, 2], [0, 2], [0, 0]], float)
+    assert traced_end(stacked, sq, 1e-9) == TRACED  # repeats, the closing one too
+    assert traced_end(np.roll(stacked, 3, axis=0), sq, 1e-9) == TRACED
+    assert traced_end(stacked[::-1].copy(), sq, 1e-9) == LOOK_CLOSER  # the other way round
+    nan = stacked.copy()
+    nan[3, 1] = np.nan
+    assert traced_end(nan, sq, 1e-9) == LOOK_CLOSER  # the caller says what is wrong
+    assert traced_end(np.array([[0, 0], [2, 0], [2, 0], [0, 0]], float), sq, 1e-9) == COLLAPSED_END
+    assert traced_end(np.zeros((1, 2)), sq, 1e-9) == COLLAPSED_END
 
 
 # -- the same answers as plain Python ----------------------------------------------------
