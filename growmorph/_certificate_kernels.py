@@ -594,7 +594,7 @@ def traced_end(frame, shape, off_tol):
         x, y = frame[j, 0], frame[j, 1]
         if not (np.isfinite(x) and np.isfinite(y)):
             return LOOK_CLOSER
-        if m == 1 or x != frame[j - 1, 0] or y != frame[j - 1, 1]:  # j - 1 = -1: the last
+        if x != frame[j - 1, 0] or y != frame[j - 1, 1]:  # j - 1 = -1: the last
             ring[n, 0], ring[n, 1] = x, y
             n += 1
     if n < 3:

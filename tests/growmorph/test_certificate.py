@@ -151,6 +151,17 @@ def test_wrong_endpoints_are_not_certified():
     assert not v.certified and v.first_invalid_t == 1.0 and "not the input" in v.reason
 
 
+@pytest.mark.parametrize("interpolation", ["linear", "cubic"])
+def test_an_endpoint_collapsed_to_a_segment_is_not_the_input(interpolation):
+    # the frame at t = 0 has two distinct vertices (all on two points): no shape
+    sq = square(0, 0, 1)
+    flat = np.array([[0, 0], [1, 0], [1, 0], [0, 0]], float)
+    vp = VertexPaths(np.tile([0.0, 1.0], (4, 1)), np.stack([flat, sq], axis=1))
+    v = validity(PathMorph(sq, sq, vp, "linear", interpolation=interpolation))
+    assert not v.certified and v.first_invalid_t == 0.0
+    assert v.reason == "the frame at t = 0 is not the input shape"
+
+
 def test_cubic_morphs_are_checked_on_their_own_curves():
     rng = np.random.default_rng(5)
     for _ in range(10):
