@@ -18,12 +18,16 @@ for bit, not only up to rounding:
   monotone chain (a run of segments whose directions lie in one quadrant),
   which never meet but as neighbours at their shared vertex, so leaving
   them out changes nothing, and testing them would change nothing either;
-- the orientation of a point against a segment's line is GEOS's: its
-  floating-point filter (an error bound of ``1e-15`` of the products' sum)
-  and, where the filter cannot tell, its double-double determinant with
-  GEOS's own double-double addition and multiplication (not exact
-  arithmetic: where the two would differ, GEOS's sign is the one that
-  counts);
+- the orientation of a point against a segment's line is GEOS 3.14's: its
+  floating-point filter (Ozaki et al.'s error bound, ``3.33e-16`` of the
+  products' sum) and, where the filter cannot tell, its double-double
+  determinant with GEOS's own double-double addition and multiplication
+  (not exact arithmetic: where the two would differ, GEOS's sign is the one
+  that counts). GEOS before 3.14 had another filter, which differs where
+  the products overflow (coordinates beyond about 1e150); the project needs
+  shapely 2.2, whose wheels carry GEOS 3.14. GEOS built with fused
+  multiply-adds (not the x86-64 wheels) could round its double-double
+  otherwise;
 - a pair meets unless the ends of one lie strictly on one side of the
   other's line (either way round); when all four orientations are zero it
   is collinear and meets if the boxes of the ends overlap; a pair that
@@ -60,8 +64,9 @@ __all__ = ["COLLAPSED", "NOT_FINITE", "NOT_SIMPLE", "SIMPLE", "frames_simple_com
 
 #: :func:`frames_simple`'s verdicts.
 SIMPLE, NOT_SIMPLE, COLLAPSED, NOT_FINITE = 0, 1, 2, 3
-#: GEOS's bound on the relative error of its floating-point orientation filter.
-DP_SAFE_EPSILON = 1e-15
+#: GEOS's bound on the relative error of its floating-point orientation filter
+#: (Ozaki, Bünger, Ogita, Oishi and Rump's, in GEOS since 3.14).
+FILTER_ERROR = 3.3306690621773724e-16
 #: Dekker's splitter for doubles: 2^27 + 1, as GEOS's double-double type uses it.
 SPLIT = 134217729.0
 
@@ -116,22 +121,19 @@ _dd_mul_compiled = kernel(_dd_mul)
 
 def geos_orientation(p1x, p1y, p2x, p2y, qx, qy):
     """GEOS's orientation index of ``q`` against the line ``p1 -> p2``: 1 left, -1 right,
-    0 on it (``CGAlgorithmsDD::orientationIndex``: the filter, then double-double)."""
+    0 on it (``CGAlgorithmsDD::orientationIndex`` of GEOS 3.14: its filter, then
+    double-double).
+
+    The filter is Ozaki et al.'s bound, as GEOS 3.14 has it (before, GEOS had a
+    Shewchuk-style filter with a bound of ``1e-15`` of the products' sum, which
+    gives another sign where the two products overflow to opposite infinities:
+    GEOS 3.14's bound is then not a number, its double-double not a number
+    either, and the point counts as on the line).
+    """
     detleft = (p1x - qx) * (p2y - qy)
     detright = (p1y - qy) * (p2x - qx)
     det = detleft - detright
-    if detleft > 0.0:
-        if detright <= 0.0:
-            return _sign_compiled(det)
-        detsum = detleft + detright
-    elif detleft < 0.0:
-        if detright >= 0.0:
-            return _sign_compiled(det)
-        detsum = -detleft - detright
-    else:
-        return _sign_compiled(det)
-    bound = DP_SAFE_EPSILON * detsum
-    if det >= bound or -det >= bound:
+    if abs(det) >= abs(detleft + detright) * FILTER_ERROR:  # a NaN bound goes on
         return _sign_compiled(det)
     dx1 = _dd_add_compiled(p2x, 0.0, -p1x, 0.0)
     dy1 = _dd_add_compiled(p2y, 0.0, -p1y, 0.0)

@@ -5,7 +5,7 @@ from fractions import Fraction
 import numpy as np
 import pytest
 import shapely
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import growmorph
@@ -19,6 +19,9 @@ from growmorph._ring_simplicity import (
 from growmorph._ring_simplicity import (
     path_frames_simple_compiled as path_frames_simple,
 )
+from growmorph._ring_simplicity import (
+    segments_meet_badly_compiled as segments_meet_badly,
+)
 
 
 def geos_verdicts(frames):
@@ -29,7 +32,9 @@ def geos_verdicts(frames):
         if len(ring) < 3:
             out.append(COLLAPSED)
         else:
-            out.append(SIMPLE if shapely.is_simple(shapely.Polygon(ring)) else NOT_SIMPLE)
+            with np.errstate(over="ignore", invalid="ignore"):  # GEOS at 1e300 overflows, as meant
+                simple = shapely.is_simple(shapely.Polygon(ring))
+            out.append(SIMPLE if simple else NOT_SIMPLE)
     return out
 
 
@@ -99,6 +104,99 @@ def test_grid_walks_get_geos_verdict(walk, transpose):
 def test_nearly_collinear_points_far_from_the_origin_get_geos_verdict(n, seed, size):
     # vertices put on other edges by floating-point interpolation are within a
     # rounding of their line: GEOS's filter cannot tell and its double-double decides
+    rng = np.random.default_rng(seed)
+    ring = rng.integers(0, 4, (n, 2)).astype(float)
+    for k in rng.choice(n, size=min(3, n), replace=False):
+        a, b = ring[rng.integers(n)], ring[rng.integers(n)]
+        ring[k] = a + rng.random() * (b - a)
+    ring = size * ring + size * np.array([7.3, -2.1])
+    assert verdicts(ring[None]) == geos_verdicts(ring[None])
+
+
+def all_pairs_verdict(ring):
+    """Reference without chains: every pair of segments whose boxes meet, by the same
+    pair classification (pairs inside a chain never fail it, so none may be left out)."""
+    ring = ring[np.any(ring != np.roll(ring, 1, axis=0), axis=1)]
+    n = len(ring)
+    r = np.vstack([ring, ring[:1]])
+    lo, hi = np.minimum(r[:-1], r[1:]), np.maximum(r[:-1], r[1:])
+    for i in range(n):
+        for j in range(i + 1, n):
+            if np.any(lo[i] > hi[j]) or np.any(lo[j] > hi[i]):
+                continue
+            neighbours = j - i == 1 or (i == 0 and j == n - 1)
+            if segments_meet_badly(*r[i], *r[i + 1], *r[j], *r[j + 1], neighbours) != 0:
+                return NOT_SIMPLE
+    return SIMPLE
+
+
+cells = st.lists(st.lists(st.booleans(), min_size=6, max_size=6), min_size=6, max_size=6)
+
+
+def outline_of(grid):
+    """The outline of the largest piece of a union of unit cells: a simple rectilinear ring
+    whose chains meet other chains exactly at their boxes' sides."""
+    boxes = [shapely.box(i, j, i + 1, j + 1) for i, row in enumerate(grid)
+             for j, on in enumerate(row) if on]
+    if not boxes:
+        return None
+    u = shapely.union_all(boxes)
+    if u.geom_type == "MultiPolygon":
+        u = max(u.geoms, key=lambda g: g.area)
+    return np.asarray(u.exterior.coords)[:-1]
+
+
+@settings(max_examples=400, deadline=None)
+@given(cells, st.integers(0, 10**6), st.integers(0, 10**6), st.integers(0, 2),
+       st.integers(0, 10**6))
+def test_one_touch_rings_get_geos_verdict(grid, i, j, how, start):
+    # a simple outline, and the same outline with one vertex moved onto another vertex or
+    # onto the middle of an edge elsewhere: often exactly one pair of segments meets, so a
+    # pair the chain search leaves out (ties at a box side, an off-by-one in a run)
+    # turns NOT_SIMPLE into SIMPLE
+    ring = outline_of(grid)
+    assume(ring is not None and len(ring) >= 4)
+    n = len(ring)
+    assert verdicts(ring[None]) == [SIMPLE] == geos_verdicts(ring[None])
+    i, j = i % n, (i + 2 + j % (n - 3)) % n
+    moved = ring.copy()
+    if how == 0:
+        moved[i] = ring[j]
+    elif how == 1:
+        moved[i] = (ring[j] + ring[(j + 1) % n]) / 2
+    else:  # halfway to the other vertex: a spike or a crossing, often a collinear overlap
+        moved[i] = (ring[i] + ring[j]) / 2
+    moved = np.roll(moved, start % n, axis=0)
+    assert verdicts(moved[None]) == geos_verdicts(moved[None])
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.tuples(st.integers(0, 5), st.integers(0, 5)), min_size=3, max_size=30),
+       st.sampled_from([1.0, 0.5, 1e-3]))
+def test_the_chain_search_finds_what_all_pairs_find(points, size):
+    # no GEOS needed: the chain search against every pair with meeting boxes
+    ring = size * np.array(points, float)
+    assume(len(ring[np.any(ring != np.roll(ring, 1, axis=0), axis=1)]) >= 3)
+    assert verdicts(ring[None]) == [all_pairs_verdict(ring)]
+
+
+def test_coordinates_whose_products_overflow_get_geos_verdict():
+    # GEOS 3.14's filter (Ozaki et al.: |det| >= 3.33e-16 |detleft + detright|) hands over
+    # to the double-double when detleft and detright overflow to opposite infinities, where
+    # the older filter (a bound of 1e-15) returned sign(inf); the double-double then says 0
+    bow = np.array([[1.348711264653376e+300, 2.5504295784488745e+300],
+                    [1.8665119823479082e+300, 5.22735570433608e+299],
+                    [2.497537569792411e+300, 2.1674874767358627e+300],
+                    [0.0, 1e+300]])
+    assert geos_verdicts(bow[None]) == [SIMPLE]  # GEOS 3.14 (shapely 2.2)
+    assert verdicts(bow[None]) == geos_verdicts(bow[None])
+    assert verdicts(bow[None] * 2.0**-900) == geos_verdicts(bow[None] * 2.0**-900) == [NOT_SIMPLE]
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.integers(3, 12), st.integers(0, 2**32 - 1),
+       st.sampled_from([1e300, 1e160, 1e155, 1e-160, 1e-300]))
+def test_nearly_collinear_points_at_extreme_scales_get_geos_verdict(n, seed, size):
     rng = np.random.default_rng(seed)
     ring = rng.integers(0, 4, (n, 2)).astype(float)
     for k in rng.choice(n, size=min(3, n), replace=False):
