@@ -14,7 +14,8 @@ predicates computed as it computes them, so the verdict is the same bit
 for bit, not only up to rounding:
 
 - two segments are tested when their bounding boxes meet (closed
-  intervals); the noder tests exactly those pairs but for pairs inside one
+  intervals): GEOS's line intersector turns the others away on their
+  boxes, and its noder hands it every pair but those inside one
   monotone chain (a run of segments whose directions lie in one quadrant),
   which never meet but as neighbours at their shared vertex, so leaving
   them out changes nothing, and testing them would change nothing either;
