@@ -99,11 +99,13 @@ def test_grid_walks_get_geos_verdict(walk, transpose):
     assert verdicts(ring[None]) == geos_verdicts(ring[None])
 
 
-@settings(max_examples=300, deadline=None)
-@given(st.integers(3, 12), st.integers(0, 2**32 - 1), st.sampled_from([1.0, 1e6, 1e-6, 3e12]))
+@settings(max_examples=500, deadline=None)
+@given(st.integers(3, 12), st.integers(0, 2**32 - 1),
+       st.sampled_from([1.0, 1e6, 1e-6, 3e12, 1e300, 1e160, 1e155, 1e-160, 1e-300]))
 def test_nearly_collinear_points_far_from_the_origin_get_geos_verdict(n, seed, size):
     # vertices put on other edges by floating-point interpolation are within a
-    # rounding of their line: GEOS's filter cannot tell and its double-double decides
+    # rounding of their line: GEOS's filter cannot tell and its double-double decides;
+    # at 1e155 and beyond the filter's products overflow, below 1e-160 they underflow
     rng = np.random.default_rng(seed)
     ring = rng.integers(0, 4, (n, 2)).astype(float)
     for k in rng.choice(n, size=min(3, n), replace=False):
@@ -191,19 +193,6 @@ def test_coordinates_whose_products_overflow_get_geos_verdict():
     assert geos_verdicts(bow[None]) == [SIMPLE]  # GEOS 3.14 (shapely 2.2)
     assert verdicts(bow[None]) == geos_verdicts(bow[None])
     assert verdicts(bow[None] * 2.0**-900) == geos_verdicts(bow[None] * 2.0**-900) == [NOT_SIMPLE]
-
-
-@settings(max_examples=300, deadline=None)
-@given(st.integers(3, 12), st.integers(0, 2**32 - 1),
-       st.sampled_from([1e300, 1e160, 1e155, 1e-160, 1e-300]))
-def test_nearly_collinear_points_at_extreme_scales_get_geos_verdict(n, seed, size):
-    rng = np.random.default_rng(seed)
-    ring = rng.integers(0, 4, (n, 2)).astype(float)
-    for k in rng.choice(n, size=min(3, n), replace=False):
-        a, b = ring[rng.integers(n)], ring[rng.integers(n)]
-        ring[k] = a + rng.random() * (b - a)
-    ring = size * ring + size * np.array([7.3, -2.1])
-    assert verdicts(ring[None]) == geos_verdicts(ring[None])
 
 
 def test_the_frames_order_carries_over_without_changing_a_verdict():
