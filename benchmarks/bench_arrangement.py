@@ -17,9 +17,9 @@ Usage: ``python benchmarks/bench_arrangement.py [--runs 15]``
 """
 
 import argparse
-import time
 
 import numpy as np
+from timing import median_ms
 
 from growmorph import arrangement
 from growmorph._crossing_faces import crossing_faces_compiled
@@ -35,15 +35,6 @@ def star(n, r_in, r_out, x=0.0, phase=0.0):
 def circle(n, x=0.0, y=0.0, phase=0.0):
     t = np.linspace(0, 2 * np.pi, n, endpoint=False) + phase
     return np.column_stack([x + np.cos(t), y + np.sin(t)])
-
-
-def median_ms(f, runs):
-    times = []
-    for _ in range(runs):
-        t = time.perf_counter()
-        f()
-        times.append(time.perf_counter() - t)
-    return 1e3 * float(np.median(times))
 
 
 def main():

@@ -9,10 +9,10 @@ Usage: ``python benchmarks/bench_io.py [--runs N]``
 
 import argparse
 import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
+from timing import median_ms
 
 import growmorph
 from growmorph.io.raster import write_gif
@@ -25,15 +25,6 @@ def blob(n, k, amp, phase=0.0):
     return np.column_stack([r * np.cos(a), r * np.sin(a)])
 
 
-def median_time(fn, runs):
-    ts = []
-    for _ in range(runs):
-        t0 = time.perf_counter()
-        fn()
-        ts.append(time.perf_counter() - t0)
-    return float(np.median(ts))
-
-
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=5)
@@ -42,11 +33,11 @@ def main(argv=None):
     tmp = Path(tempfile.mkdtemp())
     print(f"morph with {m.n_vertices} vertices; {args.runs} runs each\n")
     print(f"{'output':<34} {'median s':>9} {'target s':>9} {'size KiB':>9}")
-    svg = median_time(lambda: animated_svg(m, frames=60), args.runs)
+    svg = median_ms(lambda: animated_svg(m, frames=60), args.runs) / 1e3
     size = len(animated_svg(m, frames=60)) / 1024
     print(f"{'animated SVG, 60 frames':<34} {svg:>9.3f} {0.2:>9.1f} {size:>9.0f}")
-    gif = median_time(lambda: write_gif(m, tmp / "m.gif", frames=60, size=400,
-                                        progress=False), args.runs)
+    gif = median_ms(lambda: write_gif(m, tmp / "m.gif", frames=60, size=400,
+                                      progress=False), args.runs) / 1e3
     size = (tmp / "m.gif").stat().st_size / 1024
     print(f"{'GIF, 60 frames, 400 px':<34} {gif:>9.3f} {3.0:>9.1f} {size:>9.0f}")
 

@@ -27,19 +27,10 @@ import time  # noqa: E402
 
 import numpy as np  # noqa: E402
 import shapely.affinity  # noqa: E402
+from timing import median_ms  # noqa: E402
 
 from growmorph.multimorph import ShapeSpace  # noqa: E402
 from growmorph.multimorph.fonts import letter_set  # noqa: E402
-
-
-def median_ms(fn, repeat):
-    fn()  # warm up (allocations, caches)
-    times = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return 1e3 * float(np.median(times))
 
 
 def table(title, rows):
