@@ -29,6 +29,7 @@ import numpy as np
 from ._counting_sort import bucket_order_compiled, float_order_compiled, sort_run_compiled
 from ._growable import grown_compiled
 from ._jit import kernel
+from .geometry import distinct_vertices_compiled
 from .tolerance import TINY
 
 __all__ = ["COLLAPSED_END", "LOOK_CLOSER", "TRACED", "crossing_candidates_compiled",
@@ -586,20 +587,14 @@ TRACED, COLLAPSED_END, LOOK_CLOSER = 0, 1, 2
 
 def traced_end(frame, shape, off_tol):
     """An end frame against its input in one call: :data:`TRACED` where, finite and
-    without its repeated vertices (cyclically), it :func:`traces` ``shape``."""
-    m = frame.shape[0]
-    ring = np.empty((m, 2))
-    n = 0
-    for j in range(m):
-        x, y = frame[j, 0], frame[j, 1]
-        if not (np.isfinite(x) and np.isfinite(y)):
-            return LOOK_CLOSER
-        if x != frame[j - 1, 0] or y != frame[j - 1, 1]:  # j - 1 = -1: the last
-            ring[n, 0], ring[n, 1] = x, y
-            n += 1
-    if n < 3:
+    without its repeated vertices (cyclically, :func:`growmorph.geometry.distinct_vertices`),
+    it :func:`traces` ``shape``."""
+    bad, ring, _, _ = distinct_vertices_compiled(frame)
+    if bad >= 0:
+        return LOOK_CLOSER
+    if len(ring) < 3:
         return COLLAPSED_END
-    return TRACED if traces_compiled(ring[:n], shape, off_tol) else LOOK_CLOSER
+    return TRACED if traces_compiled(ring, shape, off_tol) else LOOK_CLOSER
 
 
 traced_end_compiled = kernel(traced_end)
