@@ -38,7 +38,7 @@ import sys
 import numba
 from numba.core import event
 
-__all__ = ["announce_compiling", "kernel"]
+__all__ = ["announce_compiling", "kernel", "parallel_kernel"]
 
 COMPILING = ("growmorph: compiling its fast loops for this machine; this happens once "
              "and can take a minute")
@@ -47,6 +47,21 @@ COMPILING = ("growmorph: compiling its fast loops for this machine; this happens
 def kernel(fn):
     """``fn`` compiled with growmorph's settings (see the module notes)."""
     return numba.njit(cache=True, nogil=True, error_model="numpy")(fn)
+
+
+def parallel_kernel(fn):
+    """``fn`` compiled as :func:`kernel` does, with its ``numba.prange`` loops run on
+    numba's threads (see :mod:`growmorph._parallel_certificate` for the one use and
+    the threading layer it needs)."""
+    return numba.njit(cache=True, nogil=True, error_model="numpy", parallel=_PRANGE_ONLY)(fn)
+
+
+#: Only the ``prange`` loops run on numba's threads: its other conversions
+#: (array expressions, slice assignments, reductions) would make every small
+#: array statement a parallel loop of its own, each a hand-over of its own.
+_PRANGE_ONLY = {"prange": True, "comprehension": False, "reduction": False,
+                "inplace_binop": False, "setitem": False, "numpy": False, "stencil": False,
+                "fusion": False}
 
 
 class _FirstCompile(event.Listener):

@@ -57,15 +57,22 @@ median (258 vertices) the search takes about 1.1 ms and the 199 frames
 0.6 ms (they took 1.3 ms with GEOS).
 
 The two halves are independent, and both release the GIL (the kernels are
-compiled ``nogil``): on two
-cores a helper thread runs the exact search while the calling thread tests
-the sampled frames, in chunks taken in time order, and the helper joins in
-when its search is done (:mod:`growmorph._first_failure`). Frames at or
-after the first crossing, or after an invalid frame already found, are not
-tested: a morph that goes wrong early costs little, on one thread too. The
-verdict is the one a single thread gives (the same on the 720 morphs of the
-dev corpora, and tests pin it); handing work to the helper costs about
-0.1-0.2 ms, so morphs under about 200 vertices stay on one thread.
+compiled ``nogil``). On two cores a one-ring linear morph runs them side by
+side in one compiled call on numba's threads, the search on one lane and
+the frames on the other (:mod:`growmorph._parallel_certificate`, on TBB:
+0.2-0.4 ms less than Python threads at the dev median, and it pays for the
+smallest morphs too). Morphs of several rings, cubic ones, and processes
+where numba's threads cannot be TBB's (or OpenMP's, where the user chose
+it) use two Python threads instead: a helper runs the exact search while
+the calling thread tests the sampled frames, in chunks taken in time
+order, and the helper joins in when its search is done
+(:mod:`growmorph._first_failure`). Frames after an invalid frame already
+found are not tested (with Python threads, nor those at or after the first
+crossing), so a morph that goes wrong early costs little. The verdict is the
+one a single thread gives (the same on the 720 morphs of the dev corpora,
+and tests pin it); with Python threads, handing work to the helper costs
+about 0.1-0.2 ms, so morphs under about 200 vertices stay on one thread
+there.
 
 Three ways to go further were measured and left: sampling GEOS only near
 contacts found by the exact search covers most frames of growth morphs
@@ -93,7 +100,8 @@ from ._certificate_kernels import (
     traced_end_compiled,
     traces_compiled,
 )
-from ._first_failure import first_failure
+from ._first_failure import first_failure, usable_cores
+from ._parallel_certificate import parallel_ready, ring_certificate_compiled
 from ._paths_kernel import planar_frames
 from ._ring_simplicity import (
     NOT_FINITE,
@@ -290,8 +298,11 @@ def validity(morph, frames: int = 201, threads: int | None = None) -> Validity:
         Sampled frames for touching and spikes.
     threads : int, optional
         1 runs the certificate on the calling thread. By default, where the
-        process may use two cores or more, a helper thread runs the crossing
-        search while the calling thread tests the sampled frames, and then
+        process may use two cores or more, the crossing search and the
+        sampled frames run side by side: for one ring and linear paths on
+        two of numba's threads, in one compiled call
+        (:mod:`growmorph._parallel_certificate`); otherwise a helper thread
+        runs the search while the calling thread tests the frames, and then
         joins it (:mod:`growmorph._first_failure`), for morphs of about 200
         vertices and more (below that the handover costs what it saves).
         The answer is the same either way.
@@ -322,6 +333,11 @@ def validity(morph, frames: int = 201, threads: int | None = None) -> Validity:
     _check_planar(morph.paths)
     several = len(morph.rings) > 1
     ts = np.linspace(0.0, 1.0, frames)[1:-1]
+    if (not several and getattr(morph, "interpolation", "linear") == "linear"
+            and threads != 1 and (threads or usable_cores()) > 1 and parallel_ready()):
+        setting = _search_setting(morph)
+        if setting is not None:
+            return _validity_on_lanes(morph, ts, setting)
     if threads is None and len(morph.paths) * len(ts) < _THREADED_WORK:
         threads = 1
     endpoints = []
@@ -343,6 +359,22 @@ def validity(morph, frames: int = 201, threads: int | None = None) -> Validity:
         return Validity(False, t_cross, t_cross, "crossing")
     if t_bad is not None:
         return Validity(False, t_bad, t_cross, reason)
+    return Validity(True, None, None, "")
+
+
+def _validity_on_lanes(morph, ts, setting):
+    """:func:`validity` of a one-ring linear morph by one call on numba's threads
+    (:mod:`growmorph._parallel_certificate`); the endpoints first, on this thread."""
+    t_end, why = _endpoint_mismatch(morph)
+    if t_end is not None:
+        return Validity(False, t_end, None, why)
+    t_cross, bad, verdict = ring_certificate_compiled(ts, *setting)
+    t_cross = float(t_cross) if np.isfinite(t_cross) else None
+    if bad >= 0 and (t_cross is None or ts[bad] < t_cross):  # frames from the crossing on
+        return Validity(False, float(ts[bad]), t_cross, _frame_reason(morph, float(ts[bad]),
+                                                                      verdict))
+    if t_cross is not None:
+        return Validity(False, t_cross, t_cross, "crossing")
     return Validity(True, None, None, "")
 
 
@@ -389,15 +421,21 @@ def _ring_test(morph):
         if not verdicts.any():  # all SIMPLE
             return None, None
         k = int(np.flatnonzero(verdicts != SIMPLE)[0])
-        if verdicts[k] == NOT_FINITE:
-            return k, "coordinates that are not finite numbers"
-        from shapely.geometry import Polygon
-        from shapely.validation import explain_validity
-
-        ring = without_repeats(morph.at(float(ts[k])))
-        return k, explain_validity(Polygon(ring)) if len(ring) >= 3 else "collapsed"
+        return k, _frame_reason(morph, float(ts[k]), verdicts[k])
 
     return test
+
+
+def _frame_reason(morph, t, verdict) -> str:
+    """What is wrong with the one-ring frame at ``t`` that the compiled test did not
+    call simple (its ``verdict``), in GEOS's words."""
+    if verdict == NOT_FINITE:
+        return "coordinates that are not finite numbers"
+    from shapely.geometry import Polygon
+    from shapely.validation import explain_validity
+
+    ring = without_repeats(morph.at(t))
+    return explain_validity(Polygon(ring)) if len(ring) >= 3 else "collapsed"
 
 
 def _rings_test(morph):
