@@ -96,6 +96,16 @@ def test_one_thread_asked_for_is_one_thread(monkeypatch):
     assert growmorph.validity(square_through(0.5), threads=1).certified
 
 
+def test_one_usable_core_is_one_thread(monkeypatch):
+    def refuse(*args):
+        raise AssertionError("the lanes ran")
+
+    monkeypatch.setattr(certificate, "ring_certificate_compiled", refuse)
+    monkeypatch.setattr(certificate, "usable_cores", lambda: 1)
+    assert growmorph.validity(square_through(0.5)).certified
+    assert growmorph.validity(square_through(-1.0)) == (False, 0.5, 0.5, "crossing")
+
+
 def test_the_certificate_from_two_python_threads_at_once(dev_pairs):
     morphs = list(_glyph_morphs(dev_pairs[:4]))
     want = [growmorph.validity(m, threads=1) for m in morphs]
