@@ -169,12 +169,21 @@ def test_the_workqueue_layer_leaves_the_certificate_to_python_threads():
     assert _probe(NUMBA_THREADING_LAYER="workqueue") == ["False", "-", "workqueue", "True"]
 
 
+def test_the_frames_lane_tests_the_last_chunk_of_one_frame():
+    ts = np.array([0.1] * 25 + [0.6])  # 25 good frames, then one past the crossing
+    assert lanes(square_through(-1.0), ts) == (0.5, 25, NOT_SIMPLE)
+
+
 def test_a_layer_that_does_not_load_leaves_the_setting_as_it_was(monkeypatch):
+    asked = []
+
     def no_layer(x):
+        asked.append(numba.config.THREADING_LAYER)
         raise ValueError("No threading layer could be loaded.")
 
     monkeypatch.setattr(_parallel_certificate, "_lanes_compiled", no_layer)
     monkeypatch.setattr(numba.config, "THREADING_LAYER", "default")
     monkeypatch.setattr(numba.config, "DISABLE_JIT", False)
     assert _parallel_certificate._start_threads() is False
+    assert asked == ["tbb"]  # TBB alone, never GNU's OpenMP or the workqueue by default
     assert numba.config.THREADING_LAYER == "default"
