@@ -1,5 +1,7 @@
-"""Shared test helpers: shape factories (fresh arrays every call) and region checks."""
+"""Shared test helpers: shape factories (fresh arrays every call), region checks and a
+forked child."""
 
+import multiprocessing
 from pathlib import Path
 
 import numpy as np
@@ -23,6 +25,18 @@ def imports_qt(module: str) -> bool:
             "print(any(m.startswith(('PySide6', 'PyQt')) for m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     return out.stdout.strip() == "True"
+
+
+def in_forked_child(job):
+    """``(what job(queue) put in its queue, the exit code)`` of a child process forked
+    from this one: threads and pools the parent started must not hang or kill it."""
+    ctx = multiprocessing.get_context("fork")
+    queue = ctx.Queue()
+    child = ctx.Process(target=job, args=(queue,))
+    child.start()
+    got = queue.get(timeout=120)
+    child.join(60)
+    return got, child.exitcode
 
 
 def region(ring):

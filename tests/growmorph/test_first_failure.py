@@ -1,6 +1,5 @@
 """first_failure: the first failing sampled time before a bound, on one thread or two."""
 
-import multiprocessing
 import threading
 import time
 
@@ -16,7 +15,7 @@ import growmorph
 from growmorph import _first_failure
 from growmorph._first_failure import first_failure
 
-from ..conftest import square, star
+from ..conftest import in_forked_child, square, star
 
 TS = np.linspace(0.0, 1.0, 201)[1:-1]
 
@@ -166,13 +165,7 @@ def _in_child(queue):
 
 def test_a_forked_child_gets_a_helper_of_its_own():
     first_failure(failing_at([]), TS, lambda: None, threads=2)  # the parent's helper exists
-    ctx = multiprocessing.get_context("fork")
-    queue = ctx.Queue()
-    child = ctx.Process(target=_in_child, args=(queue,))
-    child.start()
-    got = queue.get(timeout=60)
-    child.join(60)
-    assert got == (0.5, 40, "frame 40")
+    assert in_forked_child(_in_child) == ((0.5, 40, "frame 40"), 0)
 
 
 def test_usable_cores_counts_at_least_one():

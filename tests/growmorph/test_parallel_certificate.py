@@ -1,6 +1,5 @@
 """The certificate on numba's two lanes: the one thread's answers, and a safe threading layer."""
 
-import multiprocessing
 import os
 import platform
 import subprocess
@@ -16,7 +15,7 @@ from growmorph._parallel_certificate import ring_certificate_compiled
 from growmorph._ring_simplicity import NOT_SIMPLE, SIMPLE
 from growmorph.morphs import PathMorph
 
-from ..conftest import star
+from ..conftest import in_forked_child, star
 
 TS = np.linspace(0.0, 1.0, 201)[1:-1]
 
@@ -129,13 +128,7 @@ def _in_child(queue):
 def test_a_process_forked_after_the_lanes_ran_runs_them_too():
     here = tuple(growmorph.validity(square_through(x)) for x in (-1.0, 0.5))
     assert _parallel_certificate.parallel_ready()
-    ctx = multiprocessing.get_context("fork")
-    queue = ctx.Queue()
-    child = ctx.Process(target=_in_child, args=(queue,))
-    child.start()
-    got = queue.get(timeout=120)
-    child.join(60)
-    assert child.exitcode == 0 and got == here
+    assert in_forked_child(_in_child) == (here, 0)
 
 
 _LAYER_PROBE = """
