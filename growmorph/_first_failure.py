@@ -17,6 +17,11 @@ chunk that holds a frame before the bound is tested in full.
 
 With one usable core there is no helper: the side job runs first (its bound
 then spares the frames after it) and the chunks follow in order.
+
+One-ring linear morphs do not come here where numba's threads can run on
+TBB: they run both halves in one compiled call
+(:mod:`growmorph._parallel_certificate`, which says why); these threads are
+for several rings, cubic paths and processes without TBB.
 """
 
 import os
