@@ -37,8 +37,9 @@ import sys
 
 import numba
 from numba.core import event
+from numba.core.cpu_options import ParallelOptions
 
-__all__ = ["announce_compiling", "kernel", "parallel_kernel"]
+__all__ = ["PRANGE_ONLY", "announce_compiling", "kernel", "parallel_kernel"]
 
 COMPILING = ("growmorph: compiling its fast loops for this machine; this happens once "
              "and can take a minute")
@@ -53,15 +54,19 @@ def parallel_kernel(fn):
     """``fn`` compiled as :func:`kernel` does, with its ``numba.prange`` loops run on
     numba's threads (see :mod:`growmorph._parallel_certificate` for the one use and
     the threading layer it needs)."""
-    return numba.njit(cache=True, nogil=True, error_model="numpy", parallel=_PRANGE_ONLY)(fn)
+    # an options object, not the dict: numba empties a dict it is given as it reads it,
+    # so the next compilation (another kernel, another signature) would get every
+    # conversion
+    return numba.njit(cache=True, nogil=True, error_model="numpy",
+                      parallel=ParallelOptions(dict(PRANGE_ONLY)))(fn)
 
 
 #: Only the ``prange`` loops run on numba's threads: its other conversions
 #: (array expressions, slice assignments, reductions) would make every small
 #: array statement a parallel loop of its own, each a hand-over of its own.
-_PRANGE_ONLY = {"prange": True, "comprehension": False, "reduction": False,
-                "inplace_binop": False, "setitem": False, "numpy": False, "stencil": False,
-                "fusion": False}
+PRANGE_ONLY = {"prange": True, "comprehension": False, "reduction": False,
+               "inplace_binop": False, "setitem": False, "numpy": False, "stencil": False,
+               "fusion": False}
 
 
 class _FirstCompile(event.Listener):

@@ -31,15 +31,23 @@ The threading layer. Numba runs ``prange`` on TBB, OpenMP or its own
 workqueue, chosen once per process at the first parallel call. The
 workqueue is not thread-safe (two threads that enter it at once abort the
 process: the editor and studies call the certificate from threads) and it
-wakes its workers through the OS (0.13 ms a call here). GNU's OpenMP makes a
-process that used it abort at its next ``fork`` (a study's process pool).
-TBB is neither, and is a dependency where it has wheels. So when the
-process has not chosen a layer, :func:`parallel_ready` asks for TBB alone;
-where TBB does not load, or the process runs on the workqueue, the
-certificate keeps its Python threads. A layer the user chose
-(``NUMBA_THREADING_LAYER``) is kept, and used when it is TBB or OpenMP.
+wakes its workers through the OS (0.13 ms a call here). With GNU's OpenMP,
+every process forked after it ran terminates at once (a study's process
+pool breaks). TBB is neither, and is a dependency where it has wheels.
+So, before any parallel call, :func:`parallel_ready` loads TBB's library
+from the environment's ``lib`` folder (pip puts it there, where a virtual
+environment's interpreter does not look by itself), checks that numba's TBB
+layer imports, and asks numba for TBB alone when the process chose no
+layer. Where TBB does not load, nothing parallel runs (numba's default would
+pick OpenMP) and the certificate keeps its Python threads. A layer the user
+or another library chose is kept; the lanes run on TBB, or on OpenMP from
+another vendor than GNU, and never with a single numba thread.
 """
 
+import ctypes
+import os
+import site
+import sys
 import threading
 
 import numba
@@ -105,21 +113,33 @@ _ready_lock = threading.Lock()
 
 
 def parallel_ready() -> bool:
-    """Whether :func:`ring_certificate_compiled` may run: numba's threads are up on TBB
-    (asked for when the process chose no layer) or on a layer the user chose that is
-    thread-safe (TBB or OpenMP). Decided once per process (see the module notes)."""
+    """Whether :func:`ring_certificate_compiled` may run: numba's threads are up on a
+    layer that is thread-safe and survives a fork (see the module notes), and there
+    are two of them. The layer is decided once per process, the threads' number
+    (``numba.set_num_threads``) at every call."""
     global _ready
     if _ready is None:
         with _ready_lock:
             if _ready is None:
                 _ready = _start_threads()
-    return _ready
+    if not _ready or numba.config.DISABLE_JIT:  # plain Python: the lanes run in turn
+        return _ready
+    return numba.get_num_threads() > 1
 
 
 def _start_threads() -> bool:
-    if numba.config.DISABLE_JIT:  # plain Python: the lanes run in turn
+    if numba.config.DISABLE_JIT:
         return True
+    try:  # already up (another library's parallel code): whatever they run on
+        return _fork_safe(numba.threading_layer())
+    except ValueError:
+        pass
     chosen = numba.config.THREADING_LAYER
+    if chosen in ("default", "tbb", "safe"):
+        if not _tbb_loads():
+            return False  # numba's default would start its next choice, GNU's OpenMP
+    elif chosen != "omp" or _omp_vendor() in (None, "GNU"):
+        return False  # the workqueue, GNU's OpenMP, or a layer numba would pick among some
     if chosen == "default":
         numba.config.THREADING_LAYER = "tbb"
     try:
@@ -128,4 +148,38 @@ def _start_threads() -> bool:
         return False
     finally:
         numba.config.THREADING_LAYER = chosen
-    return numba.threading_layer() in ("tbb", "omp")
+    return _fork_safe(numba.threading_layer())
+
+
+def _tbb_loads() -> bool:
+    """Whether numba's TBB layer imports, TBB's library loaded first from the
+    ``lib`` folders where pip's ``tbb`` puts it (the environment's, its base's, the
+    user's)."""
+    for prefix in dict.fromkeys((sys.prefix, sys.base_prefix, site.getuserbase())):
+        for name in ("libtbb.so.12", "libtbb.12.dylib"):
+            path = os.path.join(prefix, "lib", name)
+            if os.path.exists(path):
+                try:
+                    ctypes.CDLL(path, mode=ctypes.RTLD_GLOBAL)
+                except OSError:
+                    pass
+    try:
+        import numba.np.ufunc.tbbpool  # noqa: F401  (links against TBB's library)
+    except ImportError:
+        return False
+    return True
+
+
+def _omp_vendor():
+    """The OpenMP runtime numba's OpenMP layer would use (``'GNU'``, ``'Intel'``...), or
+    None where it does not load; nothing is started."""
+    try:
+        from numba.np.ufunc import omppool
+    except ImportError:
+        return None
+    return omppool.openmp_vendor
+
+
+def _fork_safe(layer: str) -> bool:
+    """Whether the running layer may carry the lanes: TBB, or OpenMP but GNU's."""
+    return layer == "tbb" or (layer == "omp" and _omp_vendor() not in (None, "GNU"))

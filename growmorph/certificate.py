@@ -334,7 +334,7 @@ def validity(morph, frames: int = 201, threads: int | None = None) -> Validity:
     several = len(morph.rings) > 1
     ts = np.linspace(0.0, 1.0, frames)[1:-1]
     if (not several and getattr(morph, "interpolation", "linear") == "linear"
-            and (threads or usable_cores()) > 1 and parallel_ready()):
+            and (usable_cores() if threads is None else threads) > 1 and parallel_ready()):
         setting = _search_setting(morph)
         if setting is not None:
             return _validity_on_lanes(morph, ts, setting)

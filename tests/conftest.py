@@ -2,7 +2,9 @@
 forked child."""
 
 import multiprocessing
+import time
 from pathlib import Path
+from queue import Empty
 
 import numpy as np
 import pytest
@@ -27,15 +29,30 @@ def imports_qt(module: str) -> bool:
     return out.stdout.strip() == "True"
 
 
-def in_forked_child(job):
+def in_forked_child(job, timeout=120.0):
     """``(what job(queue) put in its queue, the exit code)`` of a child process forked
-    from this one: threads and pools the parent started must not hang or kill it."""
+    from this one: threads and pools the parent started must not hang or kill it. A
+    child that dies gives ``(None, its exit code)`` at once; one still alive at the end
+    is killed (its exit code then says so), so that no test waits on it."""
     ctx = multiprocessing.get_context("fork")
     queue = ctx.Queue()
-    child = ctx.Process(target=job, args=(queue,))
+    child = ctx.Process(target=job, args=(queue,), daemon=True)
     child.start()
-    got = queue.get(timeout=120)
-    child.join(60)
+    got = None
+    try:
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            try:
+                got = queue.get(timeout=0.5)
+                break
+            except Empty:
+                if not child.is_alive():
+                    break
+        child.join(10)
+    finally:
+        if child.is_alive():
+            child.kill()
+            child.join()
     return got, child.exitcode
 
 

@@ -11,6 +11,7 @@ import numpy as np
 
 import growmorph
 from growmorph import _parallel_certificate, certificate
+from growmorph._jit import PRANGE_ONLY
 from growmorph._parallel_certificate import ring_certificate_compiled
 from growmorph._ring_simplicity import NOT_SIMPLE, SIMPLE
 from growmorph.morphs import PathMorph
@@ -31,6 +32,7 @@ def square_through(end_x):
 
 
 def lanes(morph, ts=TS):
+    assert _parallel_certificate.parallel_ready()  # on TBB: numba's default would be OpenMP
     return ring_certificate_compiled(ts, *certificate._search_setting(morph))
 
 
@@ -142,6 +144,14 @@ print(p.parallel_ready(), numba.threading_layer() if p.parallel_ready() else "-"
 """
 
 
+_FORK_PROBE = """
+import multiprocessing
+from concurrent.futures import ProcessPoolExecutor
+with ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("fork")) as pool:
+    print(pool.submit(growmorph.validity, m).result().certified)
+"""
+
+
 def _probe(**env):
     out = subprocess.run([sys.executable, "-c", _LAYER_PROBE], capture_output=True, text=True,
                          timeout=300, env={**os.environ, **env}, check=True)
@@ -167,6 +177,39 @@ def test_the_frames_lane_tests_the_last_chunk_of_one_frame():
     assert lanes(square_through(-1.0), ts) == (0.5, 25, NOT_SIMPLE)
 
 
+def test_gnu_openmp_chosen_by_the_user_is_not_started_and_a_pool_forks_after():
+    out = subprocess.run([sys.executable, "-c", _LAYER_PROBE + _FORK_PROBE], capture_output=True,
+                         text=True, timeout=300, env={**os.environ,
+                                                      "NUMBA_THREADING_LAYER": "omp"})
+    assert out.returncode == 0, out.stderr
+    words = out.stdout.split()
+    vendor = _parallel_certificate._omp_vendor()
+    if vendor == "GNU":
+        assert words == ["False", "-", "omp", "True", "True"]
+    else:
+        assert words[2:] == ["omp", "True", "True"]
+
+
+def test_one_numba_thread_leaves_the_certificate_to_python_threads():
+    assert _probe(NUMBA_NUM_THREADS="1")[:1] == ["False"]
+
+
+def test_which_running_layers_carry_the_lanes(monkeypatch):
+    assert _parallel_certificate._fork_safe("tbb")
+    assert not _parallel_certificate._fork_safe("workqueue")
+    monkeypatch.setattr(_parallel_certificate, "_omp_vendor", lambda: "GNU")
+    assert not _parallel_certificate._fork_safe("omp")
+    monkeypatch.setattr(_parallel_certificate, "_omp_vendor", lambda: "Intel")
+    assert _parallel_certificate._fork_safe("omp")
+
+
+def test_the_lanes_are_compiled_with_prange_alone():
+    lanes(square_through(0.5))
+    options = ring_certificate_compiled.targetoptions["parallel"]
+    assert options.prange and not (options.numpy or options.setitem or options.reduction)
+    assert len(PRANGE_ONLY) == 8 and not any(v for k, v in PRANGE_ONLY.items() if k != "prange")
+
+
 def test_a_layer_that_does_not_load_leaves_the_setting_as_it_was(monkeypatch):
     asked = []
 
@@ -174,6 +217,10 @@ def test_a_layer_that_does_not_load_leaves_the_setting_as_it_was(monkeypatch):
         asked.append(numba.config.THREADING_LAYER)
         raise ValueError("No threading layer could be loaded.")
 
+    def not_started():
+        raise ValueError("Threading layer is not initialized.")
+
+    monkeypatch.setattr(numba, "threading_layer", not_started)
     monkeypatch.setattr(_parallel_certificate, "_lanes_compiled", no_layer)
     monkeypatch.setattr(numba.config, "THREADING_LAYER", "default")
     monkeypatch.setattr(numba.config, "DISABLE_JIT", False)
