@@ -107,6 +107,14 @@ def test_one_usable_core_is_one_thread(monkeypatch):
     assert growmorph.validity(square_through(-1.0)) == (False, 0.5, 0.5, "crossing")
 
 
+def test_threads_zero_is_one_thread_as_in_first_failure(monkeypatch):
+    def refuse(*args):
+        raise AssertionError("the lanes ran")
+
+    monkeypatch.setattr(certificate, "ring_certificate_compiled", refuse)
+    assert growmorph.validity(square_through(-1.0), threads=0) == (False, 0.5, 0.5, "crossing")
+
+
 def test_the_certificate_from_two_python_threads_at_once(dev_pairs):
     morphs = list(_glyph_morphs(dev_pairs[:4]))
     want = [growmorph.validity(m, threads=1) for m in morphs]
@@ -145,6 +153,10 @@ print(p.parallel_ready(), numba.threading_layer() if p.parallel_ready() else "-"
 
 
 _FORK_PROBE = """
+try:
+    print(numba.threading_layer())
+except ValueError:
+    print("none")
 import multiprocessing
 from concurrent.futures import ProcessPoolExecutor
 with ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("fork")) as pool:
@@ -184,10 +196,10 @@ def test_gnu_openmp_chosen_by_the_user_is_not_started_and_a_pool_forks_after():
     assert out.returncode == 0, out.stderr
     words = out.stdout.split()
     vendor = _parallel_certificate._omp_vendor()
-    if vendor == "GNU":
-        assert words == ["False", "-", "omp", "True", "True"]
+    if vendor == "GNU":  # not started at all: the user's own forked children may use it
+        assert words == ["False", "-", "omp", "True", "none", "True"]
     else:
-        assert words[2:] == ["omp", "True", "True"]
+        assert words[2:] == ["omp", "True", "omp", "True"]
 
 
 def test_one_numba_thread_leaves_the_certificate_to_python_threads():
@@ -227,3 +239,43 @@ def test_a_layer_that_does_not_load_leaves_the_setting_as_it_was(monkeypatch):
     assert _parallel_certificate._start_threads() is False
     assert asked == ["tbb"]  # TBB alone, never GNU's OpenMP or the workqueue by default
     assert numba.config.THREADING_LAYER == "default"
+
+
+def _not_started():
+    raise ValueError("Threading layer is not initialized.")
+
+
+def test_without_tbb_nothing_parallel_is_started(monkeypatch):
+    ran = []
+
+    def started(x):
+        ran.append(1)
+
+    monkeypatch.setattr(numba, "threading_layer", _not_started)
+    monkeypatch.setattr(numba.config, "THREADING_LAYER", "default")
+    monkeypatch.setattr(numba.config, "DISABLE_JIT", False)
+    monkeypatch.setattr(_parallel_certificate, "_tbb_loads", lambda: False)
+    monkeypatch.setattr(_parallel_certificate, "_lanes_compiled", started)
+    assert _parallel_certificate._start_threads() is False
+    monkeypatch.setattr(numba.config, "THREADING_LAYER", "workqueue")
+    assert _parallel_certificate._start_threads() is False
+    assert ran == []
+
+
+def test_a_layer_already_running_is_judged_as_it_is(monkeypatch):
+    monkeypatch.setattr(numba.config, "DISABLE_JIT", False)
+    monkeypatch.setattr(numba, "threading_layer", lambda: "workqueue")
+    assert _parallel_certificate._start_threads() is False
+    monkeypatch.setattr(numba, "threading_layer", lambda: "tbb")
+    assert _parallel_certificate._start_threads() is True
+
+
+def test_tbb_is_loaded_from_the_environments_lib_folder(monkeypatch, tmp_path):
+    (tmp_path / "lib").mkdir()
+    (tmp_path / "lib" / "libtbb.so.12").write_bytes(b"")
+    loaded = []
+    monkeypatch.setattr(sys, "prefix", str(tmp_path))
+    monkeypatch.setattr(_parallel_certificate.ctypes, "CDLL",
+                        lambda path, mode=0: loaded.append(path))
+    _parallel_certificate._tbb_loads()  # True or not: this "library" is an empty file
+    assert loaded[:1] == [str(tmp_path / "lib" / "libtbb.so.12")]
